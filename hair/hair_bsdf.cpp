@@ -222,7 +222,8 @@ HairLobeValues HairBsdf::lobeTerms(const HairPoint& p, const Angles& a, bool wan
   const float invCos2ThetaD = 1 / a.cos2ThetaD;
   const float invCosThetaI = 1 / a.cosThetaI;
 
-  const float cosHalfPhi = std::cos(0.5f * a.phi);  // >= 0 for phi in (-pi, pi]
+  // Non-negative on (-pi, pi]; the float kPi exceeds pi, so clamp the rounding at the edge.
+  const float cosHalfPhi = std::max(std::cos(0.5f * a.phi), 0.0f);
   const float dTT = kPi - phiHat;
   const float dG = phiHat - p.phiG;
 
@@ -325,8 +326,10 @@ HairBsdfSample HairBsdf::sample(const HairPoint& p, float uLobe, Vec2 u) const {
     s.wi = shading::sampleUniformSphere(u);
     s.lobe = HairLobe::Uniform;
   } else {
+    // u = 1 (outside the documented [0, 1)) must still pick a lobe of non-zero probability.
+    const float lobeU = std::min(uLobe, 0x1.fffffep-1f);
     int x = 0;
-    while (x < kHairLobeCount - 1 && !(uLobe < p.lobeCdf[x])) ++x;
+    while (x < kHairLobeCount - 1 && !(lobeU < p.lobeCdf[x])) ++x;
     s.lobe = static_cast<HairLobe>(x);
     const float thetaI = sampleTheta(p, s.lobe, u.x);
     const float phi = samplePhi(p, s.lobe, u.y);

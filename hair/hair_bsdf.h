@@ -12,7 +12,9 @@
 // fibre. `f` excludes the cosine: L_o = integral of f L_i cos(theta_i) dw_i.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -34,7 +36,8 @@ const char* lobeName(HairLobe lobe);      // "R", "TT", "TRT", "G", "D", "U"
 
 // A unit direction in the fibre frame from its longitudinal and azimuthal angles (radians).
 inline Vec3 fibreDirection(float theta, float phi) {
-  const float c = std::cos(theta);
+  // radians(90) rounds above pi/2; a negative cosine would turn the azimuth around.
+  const float c = std::max(std::cos(theta), 0.0f);
   return {std::sin(theta), c * std::cos(phi), c * std::sin(phi)};
 }
 

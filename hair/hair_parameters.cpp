@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 namespace hair {
 namespace {
@@ -53,6 +54,12 @@ std::optional<float>* optionalFloatField(HairParameters& p, std::string_view nam
   return nullptr;
 }
 
+std::string formatNumber(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
 class Sanitizer {
  public:
   explicit Sanitizer(std::vector<HairParameterMessage>& out) : out_(out) {}
@@ -101,11 +108,11 @@ class Sanitizer {
  private:
   void reject(std::string_view name, float fallback) {
     out_.push_back({true, std::string(name) + " is not a finite number; using " +
-                              std::to_string(fallback)});
+                              formatNumber(fallback)});
   }
   void warn(std::string_view name, float value, float clamped) {
-    out_.push_back({false, std::string(name) + " = " + std::to_string(value) +
-                               " is out of range; clamped to " + std::to_string(clamped)});
+    out_.push_back({false, std::string(name) + " = " + formatNumber(value) +
+                               " is out of range; clamped to " + formatNumber(clamped)});
   }
 
   std::vector<HairParameterMessage>& out_;
@@ -193,7 +200,7 @@ std::vector<HairParameterMessage> sanitizeHairParameters(HairParameters& p) {
     if (!field && (derived < lo || derived > hi)) {
       field = std::clamp(derived, lo, hi);
       messages.push_back({false, std::string(name) + " derived from the R lobe is out of range; "
-                                                     "clamped to " + std::to_string(*field)});
+                                                     "clamped to " + formatNumber(*field)});
     }
   };
   pinDerived(p.betaTT, p.resolvedBetaTT(), "betaTT", kMinWidth, kMaxWidth);

@@ -43,9 +43,11 @@ constexpr uint64_t mixBits(uint64_t v) {
   return v;
 }
 
-// A uniform float in [0, 1) determined by a 64-bit key.
+// A uniform float in [0, 1) determined by a 64-bit key. The offset keeps key 0 (which fmix64
+// maps to 0) from always giving 0.
 constexpr float hashToUnitFloat(uint64_t key) {
-  return static_cast<float>(static_cast<uint32_t>(mixBits(key) >> 40)) * 0x1p-24f;
+  return static_cast<float>(static_cast<uint32_t>(mixBits(key + 0x9e3779b97f4a7c15ULL) >> 40)) *
+         0x1p-24f;
 }
 
 }  // namespace shading

@@ -1,0 +1,39 @@
+# Command-line programs, built into build/bin.
+
+add_executable(bench_hair_sampling bench_hair_sampling.cpp)
+target_link_libraries(bench_hair_sampling PRIVATE hair)
+
+find_package(OpenImageIO CONFIG REQUIRED)
+
+# Pieces the command-line programs share: option parsing and atomic image output.
+add_library(app_common STATIC
+  command_line.cpp
+  image_file.cpp
+)
+target_include_directories(app_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(app_common PUBLIC OpenImageIO::OpenImageIO reyes_files)
+
+# Look-development pieces of hairbsdf, a library so that tests can call them directly: the
+# albedo quadrature and the lobe chart.
+add_library(hair_lookdev STATIC
+  hair_albedo.cpp
+  canvas.cpp
+  lobe_plot.cpp
+)
+target_include_directories(hair_lookdev PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hair_lookdev PUBLIC hair OpenImageIO::OpenImageIO)
+
+# hairbsdf: the hair BSDF on its own (interface.md, section 1).
+add_executable(hairbsdf hairbsdf.cpp)
+target_link_libraries(hairbsdf PRIVATE hair_lookdev app_common reyes_shading_binding hair)
+
+# The procedural hair generator: a library the tests use directly, and the hairgen program.
+add_library(hair_generator STATIC hair_generator.cpp)
+target_link_libraries(hair_generator PUBLIC shading)
+
+add_executable(hairgen hairgen.cpp)
+target_link_libraries(hairgen PRIVATE hair_generator app_common)
+
+# render: the REYES renderer (interface.md, section 1).
+add_executable(render render.cpp render_stats.cpp progress_bar.cpp)
+target_link_libraries(render PRIVATE reyes app_common)

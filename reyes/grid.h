@@ -1,0 +1,51 @@
+// A diced grid of micropolygons, stored as structure of arrays so that shaders run over whole
+// grids. Two kinds:
+//  - CurveStrip: nv+1 points along a curve's centreline (nu = 0). Micropolygon k joins points k
+//    and k+1; its corners are P +- side * width/2. The far-field hair model depends on the
+//    tangent and the view only, so shading the centreline is exact for the whole ribbon.
+//  - Surface: (nu+1) x (nv+1) vertices, u fastest; micropolygon (i, j) joins vertices (i, j),
+//    (i+1, j), (i+1, j+1), (i, j+1).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "reyes/attributes.h"
+#include "reyes/bound.h"
+#include "shading/color.h"
+#include "shading/vecmath.h"
+
+namespace reyes {
+
+enum class GridKind { CurveStrip, Surface };
+
+struct ShadingGrid {
+  GridKind kind = GridKind::Surface;
+  int nu = 0, nv = 0;
+  std::shared_ptr<const Attributes> attributes;
+  uint64_t key = 0;  // deterministic identity (seeds, tie-breaking in depth sorting)
+
+  // Inputs, one per shading point, in camera space.
+  std::vector<Vec3> P;
+  std::vector<Vec3> N;         // Surface: unit shading normal (front side)
+  std::vector<Vec3> T;         // CurveStrip: unit tangent, root to tip
+  std::vector<Vec3> side;      // CurveStrip: unit direction across the ribbon
+  std::vector<float> width;    // CurveStrip: diameter
+  std::vector<Color> Cs, Os;
+  std::vector<uint32_t> strandId;  // CurveStrip: the curve's index within its Curves request
+
+  // Outputs of shading.
+  std::vector<Color> Ci, Oi;
+
+  size_t pointCount() const { return P.size(); }
+  size_t micropolygonCount() const {
+    return kind == GridKind::CurveStrip ? static_cast<size_t>(nv)
+                                        : static_cast<size_t>(nu) * static_cast<size_t>(nv);
+  }
+  // Allocates every input array for `count` points (N or T/side/width by kind).
+  void resize(size_t count);
+  Bound3 bound() const;  // camera-space bound of the micropolygons, ribbon width included
+};
+
+}  // namespace reyes

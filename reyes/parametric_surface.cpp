@@ -1,0 +1,185 @@
+#include "reyes/parametric_surface.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace reyes {
+namespace {
+
+// Iso-lines are sampled at this many intervals to estimate a patch's size. Four chords of a
+// quarter circle each underestimate its length by 10%, and splitting makes pieces flatter fast.
+constexpr int kEstimateIntervals = 4;
+// Shading rates below this are treated as this: a grid must not need unbounded memory.
+constexpr float kMinShadingRate = 1e-4f;
+// No grid is diced finer than this along either direction, whatever it is asked.
+constexpr float kMaxDiceCount = 1 << 20;
+// Relative offset toward the middle of the range at which a degenerate normal is re-evaluated.
+constexpr float kNormalNudge = 1e-3f;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// (1 - t) a + t b: exactly a at t = 0 and exactly b at t = 1, so that pieces sharing a parameter
+// edge evaluate the same points there.
+float lerp(float t, float a, float b) {
+  return (1 - t) * a + t * b;
+}
+
+// True when dPdu x dPdv gives no direction: a vanishing derivative (a pole, a collapsed edge)
+// or parallel ones. Relative, so that it does not depend on the scene's scale.
+bool degenerate(Vec3 n, Vec3 dPdu, Vec3 dPdv) {
+  return !(length(n) > 1e-6f * length(dPdu) * length(dPdv));
+}
+
+struct IsoLengths {
+  float u = 0, v = 0;
+};
+
+// The longest polyline along u and along v through a grid of samples of the range, after
+// mapping each point by `map`; infinite when a mapped point is not finite.
+template <typename Map>
+IsoLengths isoLengths(const ParametricSurface& surface, int patch, const ParamRange& r, Map map) {
+  constexpr int n = kEstimateIntervals;
+  std::array<Vec3, (n + 1) * (n + 1)> p;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const float u = lerp(static_cast<float>(i) / n, r.u0, r.u1);
+      const float v = lerp(static_cast<float>(j) / n, r.v0, r.v1);
+      p[j * (n + 1) + i] = map(surface.evaluate(patch, u, v).P);
+      if (!shading::isFinite(p[j * (n + 1) + i])) return {kInfinity, kInfinity};
+    }
+  IsoLengths result;
+  for (int j = 0; j <= n; ++j) {
+    float alongU = 0, alongV = 0;
+    for (int i = 0; i < n; ++i) {
+      alongU += length(p[j * (n + 1) + i + 1] - p[j * (n + 1) + i]);
+      alongV += length(p[(i + 1) * (n + 1) + j] - p[i * (n + 1) + j]);
+    }
+    result.u = std::max(result.u, alongU);
+    result.v = std::max(result.v, alongV);
+  }
+  return result;
+}
+
+int diceCount(float length, float step) {
+  return static_cast<int>(std::clamp(std::ceil(length / step), 1.f, kMaxDiceCount));
+}
+
+// False once halving [a, b] no longer gives two nonempty ranges.
+bool canHalve(float a, float b) {
+  const float m = 0.5f * (a + b);
+  return a < m && m < b;
+}
+
+}  // namespace
+
+SurfacePatch::SurfacePatch(std::shared_ptr<const ParametricSurface> surface, int patch,
+                           ParamRange range, std::shared_ptr<const Attributes> attributes,
+                           uint64_t key)
+    : Primitive(std::move(attributes), key),
+      surface_(std::move(surface)),
+      patch_(patch),
+      range_(range),
+      bound_(surface_->bound(patch_, range_)) {}
+
+std::optional<DiceResolution> SurfacePatch::diceResolution(const Camera& camera) const {
+  const IsoLengths raster = isoLengths(*surface_, patch_, range_, [&](Vec3 p) {
+    const Vec3 r = camera.cameraToRaster(p);
+    return Vec3{r.x, r.y, 0};
+  });
+  if (!std::isfinite(raster.u) || !std::isfinite(raster.v)) return std::nullopt;
+  const float rate = attributes()->shadingRate;
+  // Micropolygon edges of at most sqrt(rate) pixels make micropolygons of at most `rate` pixels.
+  const float step = std::sqrt(rate >= kMinShadingRate ? rate : kMinShadingRate);
+  return DiceResolution{diceCount(raster.u, step), diceCount(raster.v, step)};
+}
+
+bool SurfacePatch::diceable(const DiceContext& ctx) const {
+  // A range too small to halve in floating point is diced as it is, so splitting always ends.
+  if (!canHalve(range_.u0, range_.u1) && !canHalve(range_.v0, range_.v1)) return true;
+  const std::optional<DiceResolution> res = diceResolution(ctx.camera);
+  return res && static_cast<int64_t>(res->nu) * res->nv <= ctx.gridSize;
+}
+
+void SurfacePatch::split(std::vector<std::unique_ptr<Primitive>>& out) const {
+  // The split has no camera, so it compares camera-space lengths: under perspective their
+  // ratio is close to that of the raster lengths that diceable() measures.
+  const IsoLengths extent = isoLengths(*surface_, patch_, range_, [](Vec3 p) { return p; });
+  const bool alongU =
+      canHalve(range_.u0, range_.u1) && (extent.u >= extent.v || !canHalve(range_.v0, range_.v1));
+  ParamRange first = range_, second = range_;
+  if (alongU) {
+    first.u1 = second.u0 = 0.5f * (range_.u0 + range_.u1);
+  } else {
+    first.v1 = second.v0 = 0.5f * (range_.v0 + range_.v1);
+  }
+  out.push_back(
+      std::make_unique<SurfacePatch>(surface_, patch_, first, attributes(), childKey(key(), 0)));
+  out.push_back(
+      std::make_unique<SurfacePatch>(surface_, patch_, second, attributes(), childKey(key(), 1)));
+}
+
+std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
+  // Asked to dice a piece that is not diceable, still bound the grid's size.
+  const int maxCount = std::max(ctx.gridSize, 1);
+  const DiceResolution res = diceResolution(ctx.camera).value_or(DiceResolution{});
+  const int nu = std::min(res.nu, maxCount), nv = std::min(res.nv, maxCount);
+
+  auto grid = std::make_unique<ShadingGrid>();
+  grid->kind = GridKind::Surface;
+  grid->nu = nu;
+  grid->nv = nv;
+  grid->attributes = attributes();
+  grid->key = key();
+  grid->resize(static_cast<size_t>(nu + 1) * (nv + 1));
+  for (int j = 0; j <= nv; ++j) {
+    const float v = lerp(static_cast<float>(j) / nv, range_.v0, range_.v1);
+    for (int i = 0; i <= nu; ++i) {
+      const float u = lerp(static_cast<float>(i) / nu, range_.u0, range_.u1);
+      const SurfacePoint s = surface_->evaluate(patch_, u, v);
+      const size_t k = static_cast<size_t>(j) * (nu + 1) + i;
+      grid->P[k] = s.P;
+      grid->N[k] = frontNormal(s, u, v);
+      grid->Cs[k] = s.Cs;
+      grid->Os[k] = s.Os;
+    }
+  }
+  return grid;
+}
+
+Vec3 SurfacePatch::frontNormal(const SurfacePoint& s, float u, float v) const {
+  Vec3 ng = cross(s.dPdu, s.dPdv);
+  if (degenerate(ng, s.dPdu, s.dPdv)) {
+    // At a pole or a collapsed edge the normal is the limit of those nearby: take it a little
+    // way toward the middle of the range.
+    const float un = lerp(kNormalNudge, u, 0.5f * (range_.u0 + range_.u1));
+    const float vn = lerp(kNormalNudge, v, 0.5f * (range_.v0 + range_.v1));
+    const SurfacePoint nearby = surface_->evaluate(patch_, un, vn);
+    ng = cross(nearby.dPdu, nearby.dPdv);
+    // A surface of zero area: any unit vector will do.
+    if (degenerate(ng, nearby.dPdu, nearby.dPdv)) ng = {0, 0, -1};
+  }
+  ng = normalize(ng);
+  if (attributes()->reverseOrientation) ng = -ng;
+  const float nLength = length(s.N);
+  if (!(nLength > 0) || !std::isfinite(nLength)) return ng;
+  // A shading normal from the user still points to the geometric front side.
+  const Vec3 n = s.N / nLength;
+  return dot(n, ng) < 0 ? -n : n;
+}
+
+std::vector<std::unique_ptr<Primitive>> makePatchPrimitives(
+    const std::shared_ptr<const ParametricSurface>& surface,
+    const std::shared_ptr<const Attributes>& attributes, uint64_t key) {
+  std::vector<std::unique_ptr<Primitive>> primitives;
+  const int count = surface->patchCount();
+  primitives.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    const uint64_t patchKey = count == 1 ? key : Primitive::childKey(key, i);
+    primitives.push_back(
+        std::make_unique<SurfacePatch>(surface, i, ParamRange{}, attributes, patchKey));
+  }
+  return primitives;
+}
+
+}  // namespace reyes

@@ -1,0 +1,102 @@
+// Parametric surfaces in the REYES loop. Sphere, Disk, polygons and subdivision meshes are each a
+// ParametricSurface: a set of patches, each a map from the unit square (u, v) into camera space.
+// Every patch, and every piece of one after splitting, is a SurfacePatch primitive, so bounding,
+// the dicing estimate, splitting and dicing are written once, here; a surface supplies only
+// evaluation and a conservative bound.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reyes/bound.h"
+#include "reyes/primitive.h"
+#include "shading/color.h"
+#include "shading/vecmath.h"
+
+namespace reyes {
+
+// A rectangle [u0, u1] x [v0, v1] of a patch's unit square.
+struct ParamRange {
+  float u0 = 0, u1 = 1, v0 = 0, v1 = 1;
+};
+
+// What a surface knows at one (u, v), in camera space.
+struct SurfacePoint {
+  Vec3 P, dPdu, dPdv;
+  Vec3 N;  // a shading normal from a primitive variable (any length), or zero for none
+  Color Cs, Os;
+};
+
+class ParametricSurface {
+ public:
+  virtual ~ParametricSurface() = default;
+
+  virtual int patchCount() const = 0;
+  // (u, v) in [0, 1]^2. dPdu x dPdv must point to the surface's front side before
+  // Attributes::reverseOrientation: taking the derivatives in camera space does that, because
+  // a mirroring object transform then turns the surface inside out, as RenderMan specifies.
+  virtual SurfacePoint evaluate(int patch, float u, float v) const = 0;
+  // A camera-space bound containing every point the patch evaluates to over `range`.
+  virtual Bound3 bound(int patch, const ParamRange& range) const = 0;
+};
+
+// The outcome of a surface factory: its primitives, or an error when the request is rejected.
+// Warnings may accompany primitives, and a valid request may have no primitives (a sphere of
+// radius 0). Messages do not name the request; the RIB layer adds it and the position.
+struct SurfaceBuild {
+  std::vector<std::unique_ptr<Primitive>> primitives;
+  std::string error;
+  std::vector<std::string> warnings;
+
+  bool ok() const { return error.empty(); }
+  static SurfaceBuild failure(std::string message) {
+    SurfaceBuild build;
+    build.error = std::move(message);
+    return build;
+  }
+};
+
+// Micropolygons of a grid along u and v.
+struct DiceResolution {
+  int nu = 1, nv = 1;
+};
+
+// One patch of a surface over a parameter range.
+class SurfacePatch final : public Primitive {
+ public:
+  SurfacePatch(std::shared_ptr<const ParametricSurface> surface, int patch, ParamRange range,
+               std::shared_ptr<const Attributes> attributes, uint64_t key);
+
+  Bound3 bound() const override { return bound_; }
+  bool diceable(const DiceContext& ctx) const override;
+  // Halves the range across its longer side in camera space.
+  void split(std::vector<std::unique_ptr<Primitive>>& out) const override;
+  std::unique_ptr<ShadingGrid> dice(const DiceContext& ctx) const override;
+
+  // The grid resolution at the attributes' shading rate: along each parametric direction,
+  // ceil(longest raster length of a sampled iso-line / sqrt(shadingRate)), at least 1. Null
+  // when a sample does not project to a finite raster position.
+  std::optional<DiceResolution> diceResolution(const Camera& camera) const;
+
+  const ParamRange& range() const { return range_; }
+
+ private:
+  // The unit normal on the front side at (u, v), given the evaluation there.
+  Vec3 frontNormal(const SurfacePoint& s, float u, float v) const;
+
+  std::shared_ptr<const ParametricSurface> surface_;
+  int patch_;
+  ParamRange range_;
+  Bound3 bound_;
+};
+
+// One SurfacePatch over the whole unit square per patch of `surface`. A single patch gets `key`;
+// several get Primitive::childKey(key, index).
+std::vector<std::unique_ptr<Primitive>> makePatchPrimitives(
+    const std::shared_ptr<const ParametricSurface>& surface,
+    const std::shared_ptr<const Attributes>& attributes, uint64_t key);
+
+}  // namespace reyes

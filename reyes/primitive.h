@@ -1,0 +1,57 @@
+// A geometric primitive in the REYES loop: bound, then either split into smaller primitives or
+// dice into a grid. Geometry is in camera space; children share their parent's data.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "reyes/attributes.h"
+#include "reyes/bound.h"
+#include "reyes/camera.h"
+#include "reyes/grid.h"
+#include "shading/rng.h"
+
+namespace reyes {
+
+struct DiceContext {
+  const Camera& camera;
+  int gridSize = 256;  // Option "limits" "gridsize": most micropolygons in one grid
+};
+
+class Primitive {
+ public:
+  Primitive(std::shared_ptr<const Attributes> attributes, uint64_t key)
+      : attributes_(std::move(attributes)), key_(key) {}
+  virtual ~Primitive() = default;
+
+  // Camera-space bound, including curve widths.
+  virtual Bound3 bound() const = 0;
+  // True when dice() would produce a grid of at most ctx.gridSize micropolygons at the
+  // attributes' shading rate. Only asked of primitives entirely in front of the eye plane.
+  virtual bool diceable(const DiceContext& ctx) const = 0;
+  // Appends two or more smaller primitives covering this one. Their keys derive from this key.
+  virtual void split(std::vector<std::unique_ptr<Primitive>>& out) const = 0;
+  // A grid whose micropolygons are about shadingRate pixels in area.
+  virtual std::unique_ptr<ShadingGrid> dice(const DiceContext& ctx) const = 0;
+
+  const std::shared_ptr<const Attributes>& attributes() const { return attributes_; }
+  uint64_t key() const { return key_; }
+  int eyeSplits() const { return eyeSplits_; }
+  void setEyeSplits(int n) { eyeSplits_ = n; }
+
+  // The key of the child number `index` of a primitive with key `parent`.
+  static uint64_t childKey(uint64_t parent, uint64_t index);
+
+ private:
+  std::shared_ptr<const Attributes> attributes_;
+  uint64_t key_;
+  int eyeSplits_ = 0;
+};
+
+inline uint64_t Primitive::childKey(uint64_t parent, uint64_t index) {
+  // A hash, so that keys of different split paths do not collide in practice.
+  return shading::mixBits(parent * 0x9e3779b97f4a7c15ULL + index + 1);
+}
+
+}  // namespace reyes

@@ -1,0 +1,283 @@
+#include "reyes/renderer.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for_each.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <queue>
+#include <thread>
+
+#include "reyes/hider.h"
+#include "reyes/pixel_filter.h"
+
+namespace reyes {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// An inclusive rectangle of bucket indices.
+struct BucketRect {
+  int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+  bool empty() const { return x0 > x1 || y0 > y1; }
+  bool contains(int x, int y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+  BucketRect intersect(const BucketRect& o) const {
+    return {std::max(x0, o.x0), std::min(x1, o.x1), std::max(y0, o.y0), std::min(y1, o.y1)};
+  }
+};
+
+// A primitive in the shared split tree. Every bucket its bound touches visits it; the first that
+// finds it visible splits or dices it (once), and the result is shared by all of them. After the
+// last bucket of its rectangle (the one that runs last in every valid order) the results are
+// released, which keeps memory bounded by the buckets in flight rather than the whole scene.
+struct Node {
+  std::unique_ptr<Primitive> primitive;
+  Bound3 bound;
+  bool crossesEyePlane = false;
+  BucketRect buckets;
+
+  std::mutex mutex;
+  bool expanded = false;
+  std::vector<std::shared_ptr<Node>> children;
+  std::shared_ptr<const ShadingGrid> grid;
+};
+
+// Per-thread statistics, summed at the end so that no counter is shared between threads.
+struct WorkerStats {
+  RenderStats render;
+  HiderStats hider;
+};
+
+class BucketRenderer {
+ public:
+  BucketRenderer(Scene& scene, RenderStats& stats) : scene_(scene), stats_(stats) {
+    const Camera::PixelWindow crop = scene.camera.cropPixels();
+    crop_ = crop;
+    bucketW_ = std::max(1, scene.options.bucketSizeX);
+    bucketH_ = std::max(1, scene.options.bucketSizeY);
+    nbx_ = std::max(0, (crop.x1 - crop.x0 + bucketW_ - 1) / bucketW_);
+    nby_ = std::max(0, (crop.y1 - crop.y0 + bucketH_ - 1) / bucketH_);
+    // The scene builder has validated the filter; a bad one here falls back to the default.
+    filter_ = PixelFilter::create(scene.options.filterName, scene.options.filterWidthX,
+                                  scene.options.filterWidthY)
+                  .value_or(PixelFilter{});
+    hiderOptions_.pixelSamplesX = scene.options.pixelSamplesX;
+    hiderOptions_.pixelSamplesY = scene.options.pixelSamplesY;
+    hiderOptions_.othreshold = scene.options.othreshold;
+    hiderOptions_.seed = scene.options.seed;
+    const BucketRect all{0, nbx_ - 1, 0, nby_ - 1};
+    for (size_t i = 0; i < scene.primitives.size(); ++i) {
+      std::shared_ptr<Node> node = makeNode(std::move(scene.primitives[i]), all);
+      if (!node->buckets.empty()) roots_.push_back(std::move(node));
+    }
+    scene.primitives.clear();
+  }
+
+  Framebuffer run(const ProgressCallback& progress) {
+    Framebuffer image(crop_.x0, crop_.x1, crop_.y0, crop_.y1);
+    const int total = nbx_ * nby_;
+    stats_.buckets = total;
+    if (total == 0) return image;
+
+    // A bucket may run once its left and upper neighbours are done; then every bucket above and
+    // to the left of it is done too, which is what releasing a node after its last bucket needs.
+    std::vector<std::atomic<int>> waiting(total);
+    for (int by = 0; by < nby_; ++by)
+      for (int bx = 0; bx < nbx_; ++bx) waiting[by * nbx_ + bx] = (bx > 0) + (by > 0);
+
+    std::mutex statsMutex, progressMutex;
+    std::atomic<int> done{0};
+    const int first[] = {0};
+    tbb::parallel_for_each(std::begin(first), std::end(first), [&](int index,
+                                                                   auto& feeder) {
+      WorkerStats local;
+      const int bx = index % nbx_, by = index / nbx_;
+      renderBucket(bx, by, image, local);
+      {
+        std::lock_guard lock(statsMutex);
+        accumulate(local);
+      }
+      {
+        std::lock_guard lock(progressMutex);
+        const int n = ++done;
+        if (progress) progress(n, total);
+      }
+      if (bx + 1 < nbx_ && --waiting[index + 1] == 0) feeder.add(index + 1);
+      if (by + 1 < nby_ && --waiting[index + nbx_] == 0) feeder.add(index + nbx_);
+    });
+    return image;
+  }
+
+ private:
+  std::shared_ptr<Node> makeNode(std::unique_ptr<Primitive> primitive, const BucketRect& within) {
+    auto node = std::make_shared<Node>();
+    node->bound = primitive->bound();
+    node->primitive = std::move(primitive);
+    const Camera& camera = scene_.camera;
+    const Bound3& b = node->bound;
+    if (b.empty() || !isFinite(b.lo) || !isFinite(b.hi) || b.hi.z < camera.nearClip ||
+        b.lo.z > camera.farClip)
+      return node;  // empty rectangle: never visited
+    const bool perspective = camera.projection == ProjectionType::Perspective;
+    node->crossesEyePlane = perspective && b.lo.z < camera.nearClip;
+    node->buckets = node->crossesEyePlane ? within
+                                          : bucketsOverlapping(camera.rasterBound(b)).intersect(
+                                                within);
+    return node;
+  }
+
+  // Buckets whose sample regions (pixels grown by the filter radius) a raster bound touches.
+  BucketRect bucketsOverlapping(const Bound2& r) const {
+    if (r.empty() || !std::isfinite(r.x0) || !std::isfinite(r.x1) || !std::isfinite(r.y0) ||
+        !std::isfinite(r.y1))
+      return {};
+    const float mx = filter_.radiusX() + 1, my = filter_.radiusY() + 1;  // +1: conservative
+    const auto index = [](float v, int origin, int size) {
+      return static_cast<int>(std::floor((v - origin) / size));
+    };
+    BucketRect rect{index(r.x0 - mx, crop_.x0, bucketW_), index(r.x1 + mx, crop_.x0, bucketW_),
+                    index(r.y0 - my, crop_.y0, bucketH_), index(r.y1 + my, crop_.y0, bucketH_)};
+    return rect.intersect({0, nbx_ - 1, 0, nby_ - 1});
+  }
+
+  void renderBucket(int bx, int by, Framebuffer& image, WorkerStats& stats) {
+    const Camera::PixelWindow pixels{crop_.x0 + bx * bucketW_,
+                                     std::min(crop_.x1, crop_.x0 + (bx + 1) * bucketW_),
+                                     crop_.y0 + by * bucketH_,
+                                     std::min(crop_.y1, crop_.y0 + (by + 1) * bucketH_)};
+    BucketHider hider(scene_.camera, hiderOptions_, filter_, pixels);
+
+    // Front to back by nearest depth; the key breaks ties so the order never depends on timing.
+    const auto later = [](const std::shared_ptr<Node>& a, const std::shared_ptr<Node>& b) {
+      if (a->bound.lo.z != b->bound.lo.z) return a->bound.lo.z > b->bound.lo.z;
+      return a->primitive->key() > b->primitive->key();
+    };
+    std::priority_queue<std::shared_ptr<Node>, std::vector<std::shared_ptr<Node>>,
+                        decltype(later)>
+        queue(later);
+    for (const auto& root : roots_)
+      if (root->buckets.contains(bx, by)) queue.push(root);
+
+    while (!queue.empty()) {
+      std::shared_ptr<Node> node = queue.top();
+      queue.pop();
+      visit(*node, bx, by, hider, stats, [&](std::shared_ptr<Node> child) {
+        queue.push(std::move(child));
+      });
+      if (bx == node->buckets.x1 && by == node->buckets.y1) release(*node);
+    }
+    const auto start = Clock::now();
+    hider.resolve(image);
+    stats.render.filterSeconds += secondsSince(start);
+    stats.hider += hider.stats();
+  }
+
+  template <typename Push>
+  void visit(Node& node, int bx, int by, BucketHider& hider, WorkerStats& stats, Push&& push) {
+    if (!node.crossesEyePlane && hider.occluded(node.bound)) {
+      ++stats.render.primitivesOccluded;
+      return;
+    }
+    std::shared_ptr<const ShadingGrid> grid;
+    std::vector<std::shared_ptr<Node>> children;
+    {
+      std::lock_guard lock(node.mutex);
+      if (!node.expanded) expand(node, stats.render);
+      grid = node.grid;
+      children = node.children;
+    }
+    if (grid) {
+      const auto start = Clock::now();
+      hider.hide(*grid);
+      stats.render.hideSeconds += secondsSince(start);
+    }
+    for (auto& child : children)
+      if (child->buckets.contains(bx, by)) push(std::move(child));
+  }
+
+  // Splits or dices and shades a node; called once per node, under its lock.
+  void expand(Node& node, RenderStats& stats) {
+    node.expanded = true;
+    const Primitive& prim = *node.primitive;
+    const DiceContext ctx{scene_.camera, scene_.options.gridSize};
+    const auto start = Clock::now();
+    const bool mustSplit = node.crossesEyePlane;
+    if (mustSplit && prim.eyeSplits() >= scene_.options.eyeSplits) {
+      ++stats.eyeSplitLimitCulled;
+      return;
+    }
+    if (!mustSplit && prim.diceable(ctx)) {
+      std::unique_ptr<ShadingGrid> grid = prim.dice(ctx);
+      stats.diceSeconds += secondsSince(start);
+      if (!grid || grid->pointCount() == 0) return;
+      const auto shadeStart = Clock::now();
+      shadeGrid(*grid, scene_.camera, stats.shading);
+      stats.shadeSeconds += secondsSince(shadeStart);
+      ++stats.grids;
+      stats.micropolygons += grid->micropolygonCount();
+      node.grid = std::move(grid);
+      return;
+    }
+    std::vector<std::unique_ptr<Primitive>> pieces;
+    prim.split(pieces);
+    ++stats.primitivesSplit;
+    for (auto& piece : pieces) {
+      piece->setEyeSplits(prim.eyeSplits() + (mustSplit ? 1 : 0));
+      std::shared_ptr<Node> child = makeNode(std::move(piece), node.buckets);
+      if (!child->buckets.empty()) node.children.push_back(std::move(child));
+    }
+    stats.diceSeconds += secondsSince(start);
+  }
+
+  static void release(Node& node) {
+    std::lock_guard lock(node.mutex);
+    node.grid.reset();
+    node.children.clear();
+    node.children.shrink_to_fit();
+  }
+
+  void accumulate(const WorkerStats& w) {
+    const RenderStats& r = w.render;
+    stats_.grids += r.grids;
+    stats_.micropolygons += r.micropolygons;
+    stats_.primitivesSplit += r.primitivesSplit;
+    stats_.primitivesOccluded += r.primitivesOccluded;
+    stats_.eyeSplitLimitCulled += r.eyeSplitLimitCulled;
+    stats_.shading += r.shading;
+    stats_.diceSeconds += r.diceSeconds;
+    stats_.shadeSeconds += r.shadeSeconds;
+    stats_.hideSeconds += r.hideSeconds;
+    stats_.filterSeconds += r.filterSeconds;
+    stats_.hider += w.hider;
+  }
+
+  Scene& scene_;
+  RenderStats& stats_;
+  Camera::PixelWindow crop_{};
+  int bucketW_ = 16, bucketH_ = 16, nbx_ = 0, nby_ = 0;
+  PixelFilter filter_;
+  HiderOptions hiderOptions_;
+  std::vector<std::shared_ptr<Node>> roots_;
+};
+
+}  // namespace
+
+Framebuffer render(Scene& scene, RenderStats& stats, const ProgressCallback& progress) {
+  const int threads = scene.options.threads > 0
+                          ? scene.options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  stats.threads = threads;
+  scene.camera.update();
+  BucketRenderer renderer(scene, stats);
+  return renderer.run(progress);
+}
+
+}  // namespace reyes

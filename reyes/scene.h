@@ -1,0 +1,40 @@
+// A scene ready to render: the camera, the options and the root primitives.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "reyes/camera.h"
+#include "reyes/primitive.h"
+#include "reyes/render_options.h"
+#include "reyes/rib/param_list.h"
+#include "reyes/rib/source_location.h"
+#include "shading/transform.h"
+
+namespace reyes {
+
+// A LightSource or AreaLightSource request, recorded as written for the lighting code to turn
+// into a light: the parameters are not interpreted here.
+struct LightDeclaration {
+  std::string name;    // the light shader: "distantlight", "pointlight", "envlight", "arealight"
+  std::string handle;  // integer handles arrive as their decimal text
+  bool area = false;   // AreaLightSource: its geometry has Attributes::areaLight == handle
+  rib::ParamList params;
+  shading::Matrix4 lightToWorld;  // the current transform at the request
+  // lightToWorld * Camera::worldToCamera: geometry is in camera space, and lights with it.
+  shading::Matrix4 lightToCamera;
+  rib::SourceLocation location;
+};
+
+struct Scene {
+  Camera camera;
+  RenderOptions options;
+  std::string displayName;  // from Display, used when no output is given on the command line
+  std::string displayType, displayMode;  // from Display: "file", "rgba", ...
+  // In declaration order. A handle names one light: declaring it again replaces the light.
+  std::vector<LightDeclaration> lights;
+  std::vector<std::unique_ptr<Primitive>> primitives;
+};
+
+}  // namespace reyes

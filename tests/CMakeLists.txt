@@ -1,0 +1,16 @@
+find_package(Catch2 CONFIG REQUIRED)
+include(Catch)
+
+# One Catch2 executable per module; tests tagged [slow] get the ctest label "slow".
+function(add_catch_tests name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain)
+  catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
+  catch_discover_tests(${name} TEST_SPEC "[slow]" PROPERTIES LABELS slow TIMEOUT 1800)
+endfunction()
+add_subdirectory(embedding)
+add_subdirectory(reyes)
+add_subdirectory(hair)
+add_subdirectory(shading)
+add_subdirectory(app)
+add_subdirectory(reyes_core)

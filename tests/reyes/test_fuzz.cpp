@@ -1,0 +1,251 @@
+// Bounded random-mutation fuzzing: mutated valid RIB must never crash, hang or break the
+// parser's promises to the renderer. Deterministic: a fixed seed and our own draws.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "recording_renderer.h"
+#include "reyes/rib/param_list.h"
+#include "reyes/rib/parser.h"
+
+namespace reyes::rib {
+namespace {
+
+const char* const corpus[] = {
+    R"(##RenderMan RIB
+version 3.04
+Format 320 240 1
+PixelSamples 4 4
+PixelFilter "mitchell" 4 4
+ShadingRate 1
+Projection "perspective" "fov" [40]
+ScreenWindow -1.333 1.333 -1 1
+CropWindow 0 1 0 1
+Clipping 0.01 1e4
+Display "out.exr" "file" "rgba"
+Hider "hidden" "int jitter" [1]
+Option "shading" "integer samples" [16] "string strategy" ["mis"]
+Option "limits" "bucketsize" [16 16] "gridsize" [256] "othreshold" [0.996 0.996 0.996]
+FrameBegin 1
+Translate 0 0 5
+WorldBegin
+  LightSource "distantlight" 1 "intensity" [2] "from" [0 0 0] "to" [0 0 1]
+  LightSource "envlight" "sky" "string texturename" ["sky.exr"]
+  AttributeBegin
+    Color [0.4 0.2 0.1]
+    Surface "hair" "float betaR" [5] "color Ctrt" [0.6 0.4 0.2] "string lobeshape" "cauchy"
+    Basis "catmull-rom" 1 "catmull-rom" 1
+    Curves "cubic" [4 4] "nonperiodic" "P" [0 0 0 0 1 0 0 2 0 0 3 0 1 0 0 1 1 0 1 2 0 1 3 0]
+      "width" [0.1 0.05 0.1 0.05] "uniform color Cs" [1 0 0 0 1 0]
+  AttributeEnd
+  Illuminate "sky" 0
+WorldEnd
+FrameEnd
+)",
+    R"(WorldBegin
+TransformBegin
+  Rotate 45 0 1 0 Scale 1 2 3
+  ConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1]
+  Sphere 1 -1 1 360 "Cs" [1 1 1]
+TransformEnd
+AttributeBegin
+  AreaLightSource "arealight" "panel" "intensity" 4 "integer twosided" [0]
+  Sides 1 ReverseOrientation
+  Disk 0 1 360
+  Polygon "P" [0 0 0 1 0 0 1 1 0] "st" [0 0 1 0 1 1]
+  PointsPolygons [3 3] [0 1 2 2 1 3] "P" [0 0 0 1 0 0 0 1 0 1 1 0]
+AttributeEnd
+WorldEnd
+)",
+    R"(Declare "gain" "uniform float"
+Declare "tint" "varying color[2]"
+Attribute "user" "gain" 2 "string name" "a\tb\n\101\"q\\"
+SubdivisionMesh "catmull-clark" [4] [0 1 2 3] ["interpolateboundary" "crease"] [0 0 2 1] [0 1]
+  [2.5] "P" [0 0 0 1 0 0 1 1 0 0 1 0] "facevarying float s" [0 1 1 0]
+Basis [-1 3 -3 1 3 -6 3 0 -3 3 0 0 1 0 0 0] 3 "b-spline" 1
+Curves "linear" [2 3] "periodic" "P" [0 0 0 1 1 1 2 2 2 3 3 3 4 4 4] "constantwidth" .02
+  "vertex normal N" [0 0 1 0 0 1 0 0 1 0 0 1 0 0 1]
+Identity Transform 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1
+Opacity .5 .5 .5 # a comment
+ReadArchive "part.rib"
+Procedural "DelayedReadArchive" ["hair.rib"] [-1 1 -1 1 -1 1]
+)",
+};
+
+using namespace std::string_view_literals;
+
+using namespace std::string_view_literals;
+
+// Fragments that exercise error paths when spliced in anywhere.
+const std::string_view fragments[] = {
+    "[",
+    "]",
+    "\"",
+    "#",
+    "\\",
+    ".",
+    "-",
+    "+",
+    "e",
+    "1e999",
+    "-.5e-3",
+    "\n",
+    "\r",
+    "\r\n",
+    "\0"sv,
+    "\x80",
+    "\xff",
+    " ",
+    "AttributeEnd",
+    "TransformEnd",
+    "AttributeBegin",
+    "\"float[1000000000] x\" [1]",
+    "\"uniform colour Cs\"",
+    "Procedural \"RunProgram\" [\"x\"] [0 1 0 1 0 1]",
+    "ReadArchive \"fuzz.rib\"",
+    "\"\\777\"",
+    "[[",
+    "]]",
+    "\"P\"",
+    "\"int n\" [1.5]",
+    "Bogus",
+    "WorldBegin",
+    "99999999999",
+};
+
+// Draws from a fixed sequence: std::uniform_int_distribution differs between libraries.
+class Draw {
+ public:
+  explicit Draw(std::uint32_t seed) : engine_(seed) {}
+  std::size_t below(std::size_t n) { return n == 0 ? 0 : engine_() % n; }
+
+ private:
+  std::mt19937 engine_;
+};
+
+std::string mutate(std::string text, Draw& draw) {
+  std::size_t mutations = 1 + draw.below(4);
+  for (std::size_t m = 0; m < mutations; ++m) {
+    std::size_t at = draw.below(text.size() + 1);
+    switch (draw.below(6)) {
+      case 0:  // overwrite a byte with any value
+        if (at < text.size()) text[at] = static_cast<char>(draw.below(256));
+        break;
+      case 1:  // insert a fragment
+        text.insert(at, fragments[draw.below(std::size(fragments))]);
+        break;
+      case 2:  // delete a few bytes
+        text.erase(at, 1 + draw.below(12));
+        break;
+      case 3: {  // duplicate a stretch
+        std::string stretch = text.substr(at, draw.below(40));
+        text.insert(at, stretch);
+        break;
+      }
+      case 4: {  // splice in a stretch of another input
+        std::string_view other = corpus[draw.below(std::size(corpus))];
+        std::size_t from = draw.below(other.size());
+        text.insert(at, other.substr(from, draw.below(80)));
+        break;
+      }
+      default:  // truncate
+        text.resize(at);
+        break;
+    }
+  }
+  return text;
+}
+
+// Every End the renderer received closed an open Begin of its own kind.
+bool blocksNest(const test::RecordingRenderer& renderer) {
+  std::vector<char> open;
+  for (const test::RecordedCall& call : renderer.calls) {
+    if (call.text == "AttributeBegin" || call.text == "TransformBegin") {
+      open.push_back(call.text[0]);
+    } else if (call.text == "AttributeEnd" || call.text == "TransformEnd") {
+      if (open.empty() || open.back() != call.text[0]) return false;
+      open.pop_back();
+    }
+  }
+  return true;
+}
+
+int lineCount(std::string_view text) {
+  int lines = 1;
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')))
+      ++lines;
+  return lines;
+}
+
+// Parses one input and checks what must hold whatever the input.
+void checkInput(const std::string& text) {
+  test::RecordingRenderer renderer;
+  Diagnostics diag;
+  // A directory that does not exist: archives named by mutated inputs are never found.
+  parseString(text, "/nonexistent-rib-fuzz/fuzz.rib", renderer, diag);
+  INFO("input: " << text);
+  REQUIRE(renderer.nonFiniteNumbers == 0);
+  REQUIRE(blocksNest(renderer));
+  int lines = lineCount(text);
+  for (const Diagnostic& message : diag.messages()) {
+    REQUIRE(message.location.file);
+    REQUIRE(message.location.line >= 1);
+    REQUIRE(message.location.line <= lines);
+    REQUIRE(message.location.column >= 1);
+    REQUIRE(message.str().rfind("/nonexistent-rib-fuzz/", 0) == 0);
+  }
+  for (const test::RecordedCall& call : renderer.calls)
+    REQUIRE(call.location.line >= 1);
+}
+
+TEST_CASE("the corpus parses cleanly", "[rib][fuzz]") {
+  for (const char* text : corpus) {
+    test::RecordingRenderer renderer;
+    Diagnostics diag;
+    parseString(text, "corpus.rib", renderer, diag);
+    // Only the archives are missing.
+    for (const Diagnostic& message : diag.messages())
+      CHECK(message.message.find("cannot read") != std::string::npos);
+    CHECK_FALSE(renderer.calls.empty());
+  }
+}
+
+TEST_CASE("20000 mutated inputs never crash, hang or break the renderer's promises",
+          "[rib][fuzz]") {
+  Draw draw(20240611);
+  for (int i = 0; i < 20000; ++i)
+    checkInput(mutate(corpus[draw.below(std::size(corpus))], draw));
+}
+
+TEST_CASE("random bytes never crash or hang the parser", "[rib][fuzz]") {
+  Draw draw(7);
+  const std::string alphabet = " \t\r\n[]\"#\\.-+e0123456789AWSPxyz";
+  for (int i = 0; i < 2000; ++i) {
+    std::string text(draw.below(400), ' ');
+    for (char& c : text)
+      c = draw.below(4) == 0 ? static_cast<char>(draw.below(256))
+                             : alphabet[draw.below(alphabet.size())];
+    checkInput(text);
+  }
+}
+
+TEST_CASE("random parameter lists never crash parseParameterList", "[rib][fuzz]") {
+  Draw draw(99);
+  const std::string seed = R"("float betaR" [5] "color Ctrt" [0.6 0.4 0.2] "lobeshape" "x")";
+  for (int i = 0; i < 5000; ++i) {
+    Diagnostics diag;
+    ParamList params = parseParameterList(mutate(seed, draw), "--surface", diag);
+    for (const Param& param : params) {
+      REQUIRE(param.valueCount() > 0);
+      REQUIRE(param.valueCount() % static_cast<std::size_t>(param.componentsPerElement()) == 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace reyes::rib
