@@ -209,7 +209,11 @@ class CurvesData::Builder {
     initPrimvars();
     for (uint32_t i = 0; i < layout_.size(); ++i)
       addCurve(i);
-    if (data_->curves_.empty()) data_.reset();
+    if (data_->curves_.empty()) {
+      data_.reset();
+    } else {
+      data_->orderSpatially();
+    }
     return {std::move(data_), std::move(log_).finish()};
   }
 
@@ -533,8 +537,43 @@ CurvesBuild CurvesData::create(const CurvesRequest& request) {
 Bound3 CurvesData::bound(size_t first, size_t last) const {
   Bound3 b;
   for (size_t i = first; i < last; ++i)
-    b.extend(curves_[i].bound);
+    b.extend(curves_[spatialOrder_[i]].bound);
   return b;
+}
+
+namespace {
+
+// Spreads the low 10 bits of v so that two zero bits follow each.
+uint32_t spreadBits(uint32_t v) {
+  v &= 0x3ff;
+  v = (v | (v << 16)) & 0x030000ff;
+  v = (v | (v << 8)) & 0x0300f00f;
+  v = (v | (v << 4)) & 0x030c30c3;
+  v = (v | (v << 2)) & 0x09249249;
+  return v;
+}
+
+}  // namespace
+
+void CurvesData::orderSpatially() {
+  Bound3 all;
+  for (const Curve& c : curves_) all.extend(0.5f * (c.bound.lo + c.bound.hi));
+  const Vec3 extent = all.hi - all.lo;
+  const auto cell = [](float x, float lo, float size) {
+    const float t = size > 0 ? (x - lo) / size : 0.0f;
+    return static_cast<uint32_t>(std::clamp(t, 0.0f, 1.0f) * 1023.0f);
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> keyed(curves_.size());
+  for (uint32_t i = 0; i < curves_.size(); ++i) {
+    const Vec3 c = 0.5f * (curves_[i].bound.lo + curves_[i].bound.hi);
+    const uint32_t morton = spreadBits(cell(c.x, all.lo.x, extent.x)) |
+                            spreadBits(cell(c.y, all.lo.y, extent.y)) << 1 |
+                            spreadBits(cell(c.z, all.lo.z, extent.z)) << 2;
+    keyed[i] = {morton, i};
+  }
+  std::sort(keyed.begin(), keyed.end());  // ties by index: deterministic
+  spatialOrder_.resize(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) spatialOrder_[i] = keyed[i].second;
 }
 
 SegmentPoint CurvesData::locate(size_t curveIndex, float v) const {
@@ -656,17 +695,17 @@ CurvesPrimitive::CurvesPrimitive(std::shared_ptr<const CurvesData> data,
 Bound3 CurvesPrimitive::computeBound() const {
   if (last_ - first_ != 1 || (v0_ == 0 && v1_ == 1)) return data_->bound(first_, last_);
   Bound3 hull;
-  for (const auto& b : data_->subHull(first_, v0_, v1_))
+  for (const auto& b : data_->subHull(data_->curveAt(first_), v0_, v1_))
     for (Vec3 p : b)
       hull.extend(p);
-  return widened(hull, data_->curve(first_).maxWidth / 2);
+  return widened(hull, data_->curve(data_->curveAt(first_)).maxWidth / 2);
 }
 
 std::optional<int> CurvesPrimitive::diceCount(const Camera& camera) const {
   if (last_ - first_ != 1) return std::nullopt;
   const bool perspective = camera.projection == ProjectionType::Perspective;
   float rasterLength = 0;
-  for (const auto& b : data_->subHull(first_, v0_, v1_)) {
+  for (const auto& b : data_->subHull(data_->curveAt(first_), v0_, v1_)) {
     Vec3 previous;
     for (int j = 0; j < 4; ++j) {
       if (perspective && !(b[j].z > 0)) return std::nullopt;
@@ -718,13 +757,14 @@ std::unique_ptr<ShadingGrid> CurvesPrimitive::dice(const DiceContext& ctx) const
   grid->key = key();
   grid->resize(static_cast<size_t>(n) + 1);
   const Attributes& attrs = *attributes();
-  const uint32_t strandId = data_->curve(first_).requestIndex;
+  const uint32_t curve = data_->curveAt(first_);
+  const uint32_t strandId = data_->curve(curve).requestIndex;
   for (int k = 0; k <= n; ++k) {
     // The last point takes v1 itself, not v0 + (v1 - v0), so that it is bit-identical to the
     // first point of the next piece.
     const float v =
         k == n ? v1_ : v0_ + (v1_ - v0_) * static_cast<float>(k) / static_cast<float>(n);
-    const CurveSample s = data_->sample(first_, v, attrs.color, attrs.opacity);
+    const CurveSample s = data_->sample(curve, v, attrs.color, attrs.opacity);
     grid->P[k] = s.P;
     grid->T[k] = s.T;
     grid->side[k] = ribbonSide(s.T, s.N, viewDirection(ctx.camera, s.P));

@@ -90,7 +90,11 @@ class CurvesData {
 
   size_t curveCount() const { return curves_.size(); }
   const Curve& curve(size_t index) const { return curves_[index]; }
-  // The union of the bounds of curves [first, last).
+  // Curves in a spatially coherent order (by the Morton code of their bounds' centres), so that
+  // halving a range of positions splits the hair into compact clumps: split by request order,
+  // strands from all over a scalp share every bound and every bucket visits every piece.
+  uint32_t curveAt(size_t position) const { return spatialOrder_[position]; }
+  // The union of the bounds of the curves at positions [first, last) of the spatial order.
   Bound3 bound(size_t first, size_t last) const;
   bool hasNormals() const { return N_.has_value(); }
 
@@ -123,15 +127,18 @@ class CurvesData {
   Vec3 tangent(const Curve& curve, const bezier::Cubic<Vec3>& b, Vec3 derivative, float t) const;
 
   int controlStride_ = 3;  // 3 when segments share end points, 4 when they may not
+  void orderSpatially();
+
   std::vector<Curve> curves_;
+  std::vector<uint32_t> spatialOrder_;
   std::vector<Vec3> controlP_;
   Primvar<float> width_;
   std::optional<Primvar<Vec3>> N_;
   std::optional<Primvar<Color>> Cs_, Os_;
 };
 
-// A range of curves [first, last) of a request (first < last), or a v-range [v0, v1] of a
-// single curve.
+// A range [first, last) of positions in the data's spatial order (first < last), or a v-range
+// [v0, v1] of a single curve.
 class CurvesPrimitive final : public Primitive {
  public:
   CurvesPrimitive(std::shared_ptr<const CurvesData> data,

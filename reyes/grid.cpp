@@ -31,3 +31,36 @@ Bound3 ShadingGrid::bound() const {
 }
 
 }  // namespace reyes
+
+namespace reyes {
+namespace {
+
+RasterVertex projectVertex(const Camera& camera, Vec3 p, bool shadingFinite) {
+  using Status = RasterVertex::Status;
+  if (!shading::isFinite(p) || !shadingFinite) return {0, 0, 0, Status::NonFinite};
+  if (!(p.z > camera.nearClip) || p.z > camera.farClip) return {0, 0, 0, Status::Clipped};
+  const Vec3 r = camera.cameraToRaster(p);
+  if (!shading::isFinite(r)) return {0, 0, 0, Status::NonFinite};
+  return {r.x, r.y, r.z, Status::Ok};
+}
+
+}  // namespace
+
+void projectToRaster(const Camera& camera, const ShadingGrid& grid,
+                     std::vector<RasterVertex>& out) {
+  const size_t points = grid.pointCount();
+  out.resize(grid.rasterVertexCount());
+  for (size_t i = 0; i < points; ++i) {
+    const bool ok = grid.Ci[i].isFinite() && grid.Oi[i].isFinite();
+    if (grid.kind == GridKind::CurveStrip) {
+      // The same expression as ShadingGrid::bound(), so the bound contains these corners exactly.
+      const Vec3 half = grid.side[i] * (0.5f * grid.width[i]);
+      out[2 * i] = projectVertex(camera, grid.P[i] - half, ok);
+      out[2 * i + 1] = projectVertex(camera, grid.P[i] + half, ok);
+    } else {
+      out[i] = projectVertex(camera, grid.P[i], ok);
+    }
+  }
+}
+
+}  // namespace reyes

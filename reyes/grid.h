@@ -13,12 +13,19 @@
 
 #include "reyes/attributes.h"
 #include "reyes/bound.h"
+#include "reyes/camera.h"
 #include "shading/color.h"
 #include "shading/vecmath.h"
 
 namespace reyes {
 
 enum class GridKind { CurveStrip, Surface };
+
+// A grid vertex projected to raster space, and whether the hider may use it.
+struct RasterVertex {
+  float x, y, z;
+  enum class Status : uint8_t { Ok, Clipped, NonFinite } status;
+};
 
 struct ShadingGrid {
   GridKind kind = GridKind::Surface;
@@ -38,6 +45,10 @@ struct ShadingGrid {
   // Outputs of shading.
   std::vector<Color> Ci, Oi;
 
+  // Raster-space vertices (for strips, the ribbon's two edges: 2 per point), from
+  // projectToRaster() once the grid is shaded, so that every bucket shares one projection.
+  std::vector<RasterVertex> raster;
+
   size_t pointCount() const { return P.size(); }
   size_t micropolygonCount() const {
     return kind == GridKind::CurveStrip ? static_cast<size_t>(nv)
@@ -46,6 +57,15 @@ struct ShadingGrid {
   // Allocates every input array for `count` points (N or T/side/width by kind).
   void resize(size_t count);
   Bound3 bound() const;  // camera-space bound of the micropolygons, ribbon width included
+  size_t rasterVertexCount() const {
+    return kind == GridKind::CurveStrip ? 2 * pointCount() : pointCount();
+  }
 };
+
+// The raster vertices of a shaded grid (grid.raster's contents). Vertices outside (near, far]
+// are Clipped; non-finite positions or shading make them NonFinite. Micropolygons sharing an
+// edge see bit-identical corners.
+void projectToRaster(const Camera& camera, const ShadingGrid& grid,
+                     std::vector<RasterVertex>& out);
 
 }  // namespace reyes

@@ -237,7 +237,7 @@ bool wellFormed(const ShadingGrid& grid) {
 }
 
 // The corners of micropolygon m, around its perimeter: each one's raster vertex (see
-// BucketHider::project) and shading point.
+// projectToRaster) and shading point.
 struct QuadCorners {
   size_t vertex[4], shading[4];
 };
@@ -262,7 +262,12 @@ void BucketHider::hide(const ShadingGrid& grid) {
   stats_.micropolygons += grid.micropolygonCount();
   const auto slot = static_cast<uint32_t>(gridKeys_.size());
   gridKeys_.push_back(grid.key);
-  project(grid);
+  if (grid.raster.size() == grid.rasterVertexCount()) {
+    raster_ = &grid.raster;
+  } else {
+    projectToRaster(camera_, grid, scratchRaster_);  // a grid the driver did not project
+    raster_ = &scratchRaster_;
+  }
   const auto count = static_cast<uint32_t>(grid.micropolygonCount());
   for (uint32_t m = 0; m < count; ++m)
     hideMicropolygon(grid, m, slot);
@@ -274,7 +279,7 @@ void BucketHider::hideMicropolygon(const ShadingGrid& grid, uint32_t m, uint32_t
   bool clipped = false, nonFinite = false;
   float x0 = kInfinity, x1 = -kInfinity, y0 = kInfinity, y1 = -kInfinity;
   for (const size_t v : q.vertex) {
-    const RasterVertex& rv = raster_[v];
+    const RasterVertex& rv = (*raster_)[v];
     nonFinite |= rv.status == RasterVertex::Status::NonFinite;
     clipped |= rv.status == RasterVertex::Status::Clipped;
     x0 = std::min(x0, rv.x), x1 = std::max(x1, rv.x);
@@ -293,39 +298,10 @@ void BucketHider::hideMicropolygon(const ShadingGrid& grid, uint32_t m, uint32_t
 
   Corner corners[4];
   for (int k = 0; k < 4; ++k) {
-    const RasterVertex& rv = raster_[q.vertex[k]];
+    const RasterVertex& rv = (*raster_)[q.vertex[k]];
     corners[k] = {rv.x, rv.y, rv.z, grid.Ci[q.shading[k]], grid.Oi[q.shading[k]]};
   }
   hideQuad(corners, gridSlot, m);
-}
-
-// Projects the grid's vertices (for strips, the ribbon's two edges) once, so that micropolygons
-// sharing an edge see bit-identical corners.
-void BucketHider::project(const ShadingGrid& grid) {
-  const auto vertex = [&](Vec3 p, bool shadingFinite) {
-    using Status = RasterVertex::Status;
-    if (!shading::isFinite(p) || !shadingFinite) return RasterVertex{0, 0, 0, Status::NonFinite};
-    if (!(p.z > camera_.nearClip) || p.z > camera_.farClip)
-      return RasterVertex{0, 0, 0, Status::Clipped};
-    const Vec3 r = camera_.cameraToRaster(p);
-    if (!shading::isFinite(r)) return RasterVertex{0, 0, 0, Status::NonFinite};
-    return RasterVertex{r.x, r.y, r.z, Status::Ok};
-  };
-  const size_t points = grid.pointCount();
-  if (grid.kind == GridKind::CurveStrip) {
-    raster_.resize(2 * points);
-    for (size_t i = 0; i < points; ++i) {
-      const bool ok = grid.Ci[i].isFinite() && grid.Oi[i].isFinite();
-      // The same expression as ShadingGrid::bound(), so the bound contains these corners exactly.
-      const Vec3 half = grid.side[i] * (0.5f * grid.width[i]);
-      raster_[2 * i] = vertex(grid.P[i] - half, ok);
-      raster_[2 * i + 1] = vertex(grid.P[i] + half, ok);
-    }
-  } else {
-    raster_.resize(points);
-    for (size_t i = 0; i < points; ++i)
-      raster_[i] = vertex(grid.P[i], grid.Ci[i].isFinite() && grid.Oi[i].isFinite());
-  }
 }
 
 // A quad (corners around its perimeter) is the triangles (0, 1, 2) and (0, 2, 3).

@@ -114,11 +114,6 @@ class BucketHider {
     Color ci, oi;
   };
 
-  // A projected grid vertex and whether it may be used.
-  struct RasterVertex {
-    float x, y, z;
-    enum class Status : uint8_t { Ok, Clipped, NonFinite } status;
-  };
 
   // A sample's composite.
   struct SampleValue {
@@ -135,7 +130,6 @@ class BucketHider {
   int pixelIndex(int x, int y) const { return (y - regionY0_) * regionW_ + (x - regionX0_); }
 
   void placeSamples(uint64_t seed);
-  void project(const ShadingGrid& grid);
   void hideMicropolygon(const ShadingGrid& grid, uint32_t micropolygon, uint32_t gridSlot);
   void hideQuad(const Corner (&c)[4], uint32_t gridSlot, uint32_t micropolygon);
   void sampleTriangles(const Triangle* tris, int count, bool disjoint, uint32_t gridSlot,
@@ -180,7 +174,8 @@ class BucketHider {
   std::vector<int> dirtyPixels_;
   float bucketCutoff_;
 
-  std::vector<RasterVertex> raster_;  // scratch for the grid being hidden
+  std::vector<RasterVertex> scratchRaster_;  // for grids the driver has not projected
+  const std::vector<RasterVertex>* raster_ = nullptr;  // the grid being hidden
   HiderStats stats_;
 };
 

@@ -219,6 +219,7 @@ class BucketRenderer {
       if (!grid || grid->pointCount() == 0) return;
       const auto shadeStart = Clock::now();
       shadeGrid(*grid, scene_.camera, stats.shading);
+      projectToRaster(scene_.camera, *grid, grid->raster);  // once, for every bucket
       stats.shadeSeconds += secondsSince(shadeStart);
       ++stats.grids;
       stats.micropolygons += grid->micropolygonCount();

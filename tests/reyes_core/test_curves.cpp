@@ -567,7 +567,8 @@ TEST_CASE("splitting covers the curves and bounds hold the diced ribbons", "[cur
       CHECK(contains(root->bound(), p.bound.lo));
       CHECK(contains(root->bound(), p.bound.hi));
       const ShadingGrid& g = *p.grid;
-      CHECK(g.strandId.front() == p.curve);
+      // Pieces follow the spatial order; strand ids stay the curves' request indices.
+      CHECK(g.strandId.front() == build.data->curve(build.data->curveAt(p.curve)).requestIndex);
       for (int k = 0; k < g.nv; ++k)
         for (Vec3 corner : corners(g, k))
           CHECK(contains(p.bound, corner));
