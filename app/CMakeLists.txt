@@ -37,3 +37,8 @@ target_link_libraries(hairgen PRIVATE hair_generator app_common)
 # render: the REYES renderer (interface.md, section 1).
 add_executable(render render.cpp render_stats.cpp progress_bar.cpp)
 target_link_libraries(render PRIVATE reyes app_common)
+
+# bench_reyes: REYES scaling benchmark; runs hairgen and render (next to it in build/bin).
+add_executable(bench_reyes bench_reyes.cpp)
+target_link_libraries(bench_reyes PRIVATE reyes)
+add_dependencies(bench_reyes render hairgen)

@@ -61,7 +61,8 @@ std::string renderStatsJson(const reyes::RenderStats& s, const PhaseSeconds& pha
   o.add("buckets", static_cast<unsigned long long>(s.buckets));
   o.add("grids", static_cast<unsigned long long>(s.grids));
   o.add("micropolygons", static_cast<unsigned long long>(s.micropolygons));
-  o.add("micropolygons_hidden", static_cast<unsigned long long>(s.hider.micropolygons));
+  // Micropolygons given to buckets: a grid counts once for every bucket it overlaps.
+  o.add("micropolygon_bucket_visits", static_cast<unsigned long long>(s.hider.micropolygons));
   o.add("primitives_split", static_cast<unsigned long long>(s.primitivesSplit));
   o.add("primitives_occluded", static_cast<unsigned long long>(s.primitivesOccluded));
   o.add("shading_points", static_cast<unsigned long long>(s.shading.shadingPoints));

@@ -48,23 +48,6 @@ PrimvarClass canonical(PrimvarClass storage) {
   return storage;
 }
 
-std::string_view className(PrimvarClass storage) {
-  switch (storage) {
-    case PrimvarClass::Constant:
-      return "constant";
-    case PrimvarClass::Uniform:
-      return "uniform";
-    case PrimvarClass::Varying:
-      return "varying";
-    case PrimvarClass::Vertex:
-      return "vertex";
-    case PrimvarClass::FaceVarying:
-      return "facevarying";
-    case PrimvarClass::FaceVertex:
-      return "facevertex";
-  }
-  return "?";
-}
 
 template <typename T>
 constexpr int kComponents = std::is_same_v<T, float> ? 1 : 3;
@@ -309,7 +292,7 @@ class CurvesData::Builder {
       return;
     }
     const size_t items = input.values.size() / components, expected = expectedItems(input.storage);
-    const std::string counts = what + " (" + std::string(className(input.storage)) + ") has " +
+    const std::string counts = what + " (" + std::string(rib::toString(input.storage)) + ") has " +
                                std::to_string(items) + " values; the curves need " +
                                std::to_string(expected);
     if (items < expected) log_.error(counts);
@@ -723,7 +706,9 @@ std::optional<int> CurvesPrimitive::diceCount(const Camera& camera) const {
 
 bool CurvesPrimitive::diceable(const DiceContext& ctx) const {
   const std::optional<int> n = diceCount(ctx.camera);
-  return n && *n <= ctx.gridSize;
+  if (!n || *n > ctx.gridSize) return false;
+  // A strip of n micropolygons is about n sqrt(shading rate) pixels long.
+  return *n <= 1 || *n * std::sqrt(attributes()->shadingRate) <= ctx.maxStripLength;
 }
 
 void CurvesPrimitive::split(std::vector<std::unique_ptr<Primitive>>& out) const {

@@ -119,6 +119,23 @@ void SurfacePatch::split(std::vector<std::unique_ptr<Primitive>>& out) const {
       std::make_unique<SurfacePatch>(surface_, patch_, second, attributes(), childKey(key(), 1)));
 }
 
+ParamRange SurfacePatch::overlappingRange(int nu, int nv) const {
+  // Neighbouring pieces of a split patch are diced at their own rates, so a shared edge has
+  // vertices on the surface on one side (T-junctions) and chords on the other, leaving pinholes
+  // where the surface curves. Edges inside the patch reach a quarter micropolygon over the
+  // seam; the patch's own boundary stays where it is. (The grid then extends that far past the
+  // piece's bound, well within the pixel of slack with which the renderer assigns buckets.)
+  constexpr float kOverlap = 0.25f;
+  ParamRange r = range_;
+  const float du = kOverlap * (range_.u1 - range_.u0) / nu;
+  const float dv = kOverlap * (range_.v1 - range_.v0) / nv;
+  if (r.u0 > 0) r.u0 = std::max(0.0f, r.u0 - du);
+  if (r.u1 < 1) r.u1 = std::min(1.0f, r.u1 + du);
+  if (r.v0 > 0) r.v0 = std::max(0.0f, r.v0 - dv);
+  if (r.v1 < 1) r.v1 = std::min(1.0f, r.v1 + dv);
+  return r;
+}
+
 std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
   // Asked to dice a piece that is not diceable, still bound the grid's size.
   const int maxCount = std::max(ctx.gridSize, 1);
@@ -132,10 +149,11 @@ std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
   grid->attributes = attributes();
   grid->key = key();
   grid->resize(static_cast<size_t>(nu + 1) * (nv + 1));
+  const ParamRange r = overlappingRange(nu, nv);
   for (int j = 0; j <= nv; ++j) {
-    const float v = lerp(static_cast<float>(j) / nv, range_.v0, range_.v1);
+    const float v = lerp(static_cast<float>(j) / nv, r.v0, r.v1);
     for (int i = 0; i <= nu; ++i) {
-      const float u = lerp(static_cast<float>(i) / nu, range_.u0, range_.u1);
+      const float u = lerp(static_cast<float>(i) / nu, r.u0, r.u1);
       const SurfacePoint s = surface_->evaluate(patch_, u, v);
       const size_t k = static_cast<size_t>(j) * (nu + 1) + i;
       grid->P[k] = s.P;

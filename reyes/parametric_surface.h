@@ -80,6 +80,7 @@ class SurfacePatch final : public Primitive {
   // ceil(longest raster length of a sampled iso-line / sqrt(shadingRate)), at least 1. Null
   // when a sample does not project to a finite raster position.
   std::optional<DiceResolution> diceResolution(const Camera& camera) const;
+  ParamRange overlappingRange(int nu, int nv) const;
 
   const ParamRange& range() const { return range_; }
 

@@ -122,23 +122,6 @@ struct MeshCounts {
   }
 };
 
-std::string_view className(PrimvarClass storage) {
-  switch (storage) {
-    case PrimvarClass::Constant:
-      return "constant";
-    case PrimvarClass::Uniform:
-      return "uniform";
-    case PrimvarClass::Varying:
-      return "varying";
-    case PrimvarClass::Vertex:
-      return "vertex";
-    case PrimvarClass::FaceVarying:
-      return "facevarying";
-    case PrimvarClass::FaceVertex:
-      return "facevertex";
-  }
-  return "?";
-}
 
 // A primitive variable of three-component elements, checked and unpacked.
 template <typename T>
@@ -179,7 +162,7 @@ std::string unpack(std::string_view name, const PrimvarInput& input, const MeshC
                    Primvar<T>& out, std::vector<std::string>& warnings) {
   // Appended rather than concatenated: GCC 12 warns falsely about `"..." + std::string`.
   std::string what = "\"";
-  what.append(name).append("\" (").append(className(input.storage)).append(")");
+  what.append(name).append("\" (").append(rib::toString(input.storage)).append(")");
   const size_t needed = counts.forClass(input.storage);
   if (input.values.size() % 3 != 0)
     return what + " has " + std::to_string(input.values.size()) +

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,9 @@ namespace reyes {
 struct DiceContext {
   const Camera& camera;
   int gridSize = 256;  // Option "limits" "gridsize": most micropolygons in one grid
+  // Longest curve strip in raster pixels. A grid lives until the last bucket it touches is done,
+  // so strips about a bucket long keep the diced hair in memory to a band of buckets.
+  float maxStripLength = std::numeric_limits<float>::infinity();
 };
 
 class Primitive {

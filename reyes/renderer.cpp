@@ -1,11 +1,12 @@
 #include "reyes/renderer.h"
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for_each.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <mutex>
 #include <queue>
@@ -49,6 +50,48 @@ struct Node {
   std::shared_ptr<const ShadingGrid> grid;
 };
 
+// Which buckets may run. A bucket is ready once its left and upper neighbours are done; then
+// every bucket above and to the left of it is done too, which is what releasing a node after its
+// last bucket needs. Among ready buckets the first in scanline order goes first, so the buckets
+// in flight (and the grids they hold) stay within about a row.
+class BucketSchedule {
+ public:
+  BucketSchedule(int nbx, int nby) : nbx_(nbx), nby_(nby), waiting_(nbx * nby) {
+    for (int by = 0; by < nby; ++by)
+      for (int bx = 0; bx < nbx; ++bx) waiting_[by * nbx + bx] = (bx > 0) + (by > 0);
+    if (nbx * nby > 0) ready_.push(0);
+  }
+
+  // The next bucket to render, waiting while others are in flight; -1 when all are done.
+  int next() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return !ready_.empty() || done_ == nbx_ * nby_; });
+    if (ready_.empty()) return -1;
+    const int index = ready_.top();
+    ready_.pop();
+    return index;
+  }
+
+  // Marks a bucket done and returns how many are.
+  int finish(int index) {
+    std::lock_guard lock(mutex_);
+    const int bx = index % nbx_, by = index / nbx_;
+    if (bx + 1 < nbx_ && --waiting_[index + 1] == 0) ready_.push(index + 1);
+    if (by + 1 < nby_ && --waiting_[index + nbx_] == 0) ready_.push(index + nbx_);
+    const int done = ++done_;
+    changed_.notify_all();
+    return done;
+  }
+
+ private:
+  int nbx_, nby_;
+  std::vector<int> waiting_;
+  std::priority_queue<int, std::vector<int>, std::greater<>> ready_;
+  int done_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+};
+
 // Per-thread statistics, summed at the end so that no counter is shared between threads.
 struct WorkerStats {
   RenderStats render;
@@ -86,31 +129,21 @@ class BucketRenderer {
     stats_.buckets = total;
     if (total == 0) return image;
 
-    // A bucket may run once its left and upper neighbours are done; then every bucket above and
-    // to the left of it is done too, which is what releasing a node after its last bucket needs.
-    std::vector<std::atomic<int>> waiting(total);
-    for (int by = 0; by < nby_; ++by)
-      for (int bx = 0; bx < nbx_; ++bx) waiting[by * nbx_ + bx] = (bx > 0) + (by > 0);
-
-    std::mutex statsMutex, progressMutex;
-    std::atomic<int> done{0};
-    const int first[] = {0};
-    tbb::parallel_for_each(std::begin(first), std::end(first), [&](int index,
-                                                                   auto& feeder) {
+    BucketSchedule schedule(nbx_, nby_);
+    std::mutex statsMutex;
+    // One worker loop per thread; each takes the first ready bucket in scanline order.
+    tbb::parallel_for(0, std::max(1, stats_.threads), [&](int) {
       WorkerStats local;
-      const int bx = index % nbx_, by = index / nbx_;
-      renderBucket(bx, by, image, local);
-      {
-        std::lock_guard lock(statsMutex);
-        accumulate(local);
+      for (int index; (index = schedule.next()) >= 0;) {
+        renderBucket(index % nbx_, index / nbx_, image, local);
+        const int done = schedule.finish(index);
+        if (progress) {
+          std::lock_guard lock(statsMutex);
+          progress(done, total);
+        }
       }
-      {
-        std::lock_guard lock(progressMutex);
-        const int n = ++done;
-        if (progress) progress(n, total);
-      }
-      if (bx + 1 < nbx_ && --waiting[index + 1] == 0) feeder.add(index + 1);
-      if (by + 1 < nby_ && --waiting[index + nbx_] == 0) feeder.add(index + nbx_);
+      std::lock_guard lock(statsMutex);
+      accumulate(local);
     });
     return image;
   }
@@ -206,7 +239,8 @@ class BucketRenderer {
   void expand(Node& node, RenderStats& stats) {
     node.expanded = true;
     const Primitive& prim = *node.primitive;
-    const DiceContext ctx{scene_.camera, scene_.options.gridSize};
+    const DiceContext ctx{scene_.camera, scene_.options.gridSize,
+                          static_cast<float>(std::max(bucketW_, bucketH_))};
     const auto start = Clock::now();
     const bool mustSplit = node.crossesEyePlane;
     if (mustSplit && prim.eyeSplits() >= scene_.options.eyeSplits) {

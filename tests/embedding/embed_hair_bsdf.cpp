@@ -1,4 +1,5 @@
-// A host renderer using the hair BSDF with only shading/ and hair/ headers (the README example).
+// A host renderer using the hair BSDF with only shading/ and hair/ headers. The body of main()
+// down to the printing is the README's example, verbatim.
 #include <cmath>
 #include <cstdio>
 
@@ -16,18 +17,17 @@ int main() {
   const shading::Vec3 tangent = shading::normalize({0.2f, 1, 0});
   const shading::Vec3 toViewer{0, 0, -1};
   const shading::Frame frame = shading::Frame::forFibre(tangent, toViewer);
-  const shading::Color cs(0.5f, 0.3f, 0.1f);
-  const hair::HairPoint point = bsdf.prepare(frame.toLocal(toViewer), cs, /*strandId=*/42);
+  const hair::HairPoint point = bsdf.prepare(frame.toLocal(toViewer), {0.5f, 0.3f, 0.1f}, 42);
 
   // Tier 3, per sample: f and pdf toward a light, and a BSDF-sampled direction.
-  const shading::Vec3 toLight = shading::normalize({1, 1, -1});
-  const shading::BsdfValue light = bsdf.eval(point, frame.toLocal(toLight));
+  const shading::BsdfValue light = bsdf.eval(point, frame.toLocal(shading::normalize({1, 1, -1})));
   const hair::HairBsdfSample s = bsdf.sample(point, 0.3f, {0.6f, 0.2f});
-  const shading::Vec3 sampledWorld = frame.fromLocal(s.wi);
+  const shading::Vec3 wiWorld = frame.fromLocal(s.wi);  // s.f, s.pdf, s.weight = f cos / pdf
 
   std::printf("f = (%g %g %g), pdf = %g\n", light.f.r, light.f.g, light.f.b, light.pdf);
   std::printf("sampled %s lobe: wi = (%g %g %g), weight = (%g %g %g)\n", hair::lobeName(s.lobe),
-              sampledWorld.x, sampledWorld.y, sampledWorld.z, s.weight.r, s.weight.g, s.weight.b);
-  const bool ok = light.f.isFinite() && light.pdf > 0 && s.pdf > 0 && s.weight.isFinite();
+              wiWorld.x, wiWorld.y, wiWorld.z, s.weight.r, s.weight.g, s.weight.b);
+  const bool ok = light.f.isFinite() && light.pdf > 0 && s.pdf > 0 && s.weight.isFinite() &&
+                  std::abs(length(wiWorld) - 1) < 1e-5f;
   return ok ? 0 : 1;
 }

@@ -1,0 +1,240 @@
+// Analytic scenes under the built-in headlight (reyes/grid_shading.h): a distant light at the
+// eye with irradiance pi on a surface facing it. A matte surface shows Kd*Cs*cos(N, view); a
+// constant surface shows Cs; a strand's alpha integrates to its projected area. No references.
+#include <cmath>
+#include <string>
+
+#include "render_test_support.h"
+
+namespace {
+
+using rtest::renderRib;
+
+const float kKd = 0.8f;
+const float kCs[3] = {0.5f, 0.25f, 1.0f};
+
+// 65x65 so that the centre of pixel (32, 32) is the centre of the screen.
+std::string sphereScene(const std::string& projection, float radius, float distance,
+                        const std::string& shadingRate = "1") {
+  return "version 3.04\nFormat 65 65 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+         "ShadingRate " + shadingRate + "\nProjection " + projection +
+         "\nScreenWindow -1 1 -1 1\nWorldBegin\nTranslate 0 0 " + std::to_string(distance) +
+         "\nColor [0.5 0.25 1]\nSurface \"matte\" \"float Kd\" [0.8]\nSphere " +
+         std::to_string(radius) + " " + std::to_string(-radius) + " " + std::to_string(radius) +
+         " 360\nWorldEnd\n";
+}
+
+// Shading checked on the unpremultiplied colour, so that a crack (see "no cracks" below) does
+// not hide or fake a shading error; coverage is checked separately.
+void checkPixel(const reyes::Pixel& p, float scale, double tolerance) {
+  REQUIRE(p.a > 0.5f);
+  CHECK(p.r / p.a == Approx(kKd * kCs[0] * scale).epsilon(tolerance));
+  CHECK(p.g / p.a == Approx(kKd * kCs[1] * scale).epsilon(tolerance));
+  CHECK(p.b / p.a == Approx(kKd * kCs[2] * scale).epsilon(tolerance));
+}
+
+// Pixels well inside the silhouette (r < 0.9 R) whose alpha is not 1.
+int interiorHoles(const reyes::Framebuffer& fb, double radiusPixels, std::string& where) {
+  int holes = 0;
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x) {
+      const double dx = x + 0.5 - fb.width() / 2.0, dy = y + 0.5 - fb.height() / 2.0;
+      if (std::sqrt(dx * dx + dy * dy) > 0.9 * radiusPixels) continue;
+      const float a = fb.at(x, y).a;
+      if (a != 1.0f) {
+        ++holes;
+        if (holes <= 10) where += " (" + std::to_string(x) + "," + std::to_string(y) + ")=" +
+                                  std::to_string(a);
+      }
+    }
+  return holes;
+}
+
+void checkBackground(const reyes::Pixel& p) {
+  CHECK(p.r == 0.0f);
+  CHECK(p.g == 0.0f);
+  CHECK(p.b == 0.0f);
+  CHECK(p.a == 0.0f);
+}
+
+}  // namespace
+
+TEST_CASE("orthographic matte sphere under the headlight is Kd*Cs*cos", "[render][analytic]") {
+  const float radius = 0.8f;  // screen units; 2/65 per pixel
+  const auto r = renderRib(sphereScene("\"orthographic\"", radius, 5));
+  REQUIRE(r.errors == 0);
+  REQUIRE(r.image.width() == 65);
+  REQUIRE(r.image.height() == 65);
+  INFO(r.messages);
+
+  SECTION("centre pixel") {
+    checkPixel(r.image.at(32, 32), 1.0f, 0.01);
+    CHECK(r.image.at(32, 32).a == 1.0f);
+  }
+
+  SECTION("radial falloff away from the silhouette") {
+    const double pixelsPerUnit = 65.0 / 2.0;
+    const double radiusPixels = radius * pixelsPerUnit;  // 26
+    for (int y = 0; y < 65; ++y)
+      for (int x = 0; x < 65; ++x) {
+        const double dx = x + 0.5 - 32.5, dy = y + 0.5 - 32.5;
+        const double rr = std::sqrt(dx * dx + dy * dy) / radiusPixels;
+        if (rr > 0.85) continue;  // the silhouette and the steep falloff near it
+        INFO("pixel " << x << ", " << y << ", r/R = " << rr);
+        checkPixel(r.image.at(x, y), static_cast<float>(std::sqrt(1 - rr * rr)), 0.02);
+      }
+  }
+
+  SECTION("background is empty") {
+    for (const auto& [x, y] : {std::pair{0, 0}, {64, 0}, {0, 64}, {64, 64}, {32, 2}, {2, 32}}) {
+      INFO("pixel " << x << ", " << y);
+      checkBackground(r.image.at(x, y));
+      CHECK(std::isinf(r.image.at(x, y).z));
+    }
+  }
+
+  SECTION("depth of the front of the sphere") {
+    CHECK(r.image.at(32, 32).z == Approx(5 - radius).epsilon(0.01));
+  }
+}
+
+// Regression: pieces of a split patch diced at different rates used to leave pinholes at their
+// T-junctions (alpha 15/16 at e.g. (35,23) of sphereScene() at ShadingRate 1); their grids now
+// overlap by a quarter micropolygon. Expected alpha 1 everywhere inside the silhouette.
+TEST_CASE("opaque matte sphere has no cracks", "[render][analytic]") {
+  for (const char* rate : {"0.25", "1", "4"}) {
+    INFO("ShadingRate " << rate);
+    const auto r = renderRib(sphereScene("\"orthographic\"", 0.8f, 5, rate));
+    REQUIRE(r.errors == 0);
+    std::string where;
+    const int holes = interiorHoles(r.image, 0.8 * 65 / 2.0, where);
+    INFO("holes:" << where);
+    CHECK(holes == 0);
+  }
+}
+
+TEST_CASE("perspective matte sphere: centre pixel is Kd*Cs", "[render][analytic]") {
+  const auto r = renderRib(sphereScene("\"perspective\" \"fov\" [30]", 1, 6));
+  REQUIRE(r.errors == 0);
+  INFO(r.messages);
+  checkPixel(r.image.at(32, 32), 1.0f, 0.01);
+  checkBackground(r.image.at(0, 0));
+  checkBackground(r.image.at(64, 64));
+}
+
+TEST_CASE("matte sphere centre is independent of the shading rate", "[render][analytic]") {
+  for (const char* rate : {"0.25", "4"}) {
+    INFO("ShadingRate " << rate);
+    const auto r = renderRib(sphereScene("\"orthographic\"", 0.8f, 5, rate));
+    REQUIRE(r.errors == 0);
+    checkPixel(r.image.at(32, 32), 1.0f, 0.01);
+  }
+}
+
+TEST_CASE("a constant-shaded square gives exactly its colour", "[render][analytic]") {
+  // ScreenWindow 0 32 0 32 on a 32x32 image: one screen unit per pixel, raster y = 32 - y.
+  const std::string rib =
+      "version 3.04\nFormat 32 32 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nShadingRate 1\n"
+      "Projection \"orthographic\"\nScreenWindow 0 32 0 32\nWorldBegin\n"
+      "Color [0.3 0.6 0.9]\nSurface \"constant\"\n"
+      "Polygon \"P\" [8 8 3  24 8 3  24 24 3  8 24 3]\nWorldEnd\n";
+  const auto r = renderRib(rib);
+  REQUIRE(r.errors == 0);
+  INFO(r.messages);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      INFO("pixel " << x << ", " << y);
+      const reyes::Pixel& p = r.image.at(x, y);
+      if (x >= 8 && x < 24 && y >= 8 && y < 24) {
+        // "Exactly" up to the rounding of the filter's weighted sum of 16 samples.
+        CHECK(p.r == Approx(0.3f).epsilon(1e-6));
+        CHECK(p.g == Approx(0.6f).epsilon(1e-6));
+        CHECK(p.b == Approx(0.9f).epsilon(1e-6));
+        CHECK(p.a == Approx(1.0f).epsilon(1e-6));
+        CHECK(p.z == Approx(3.0f));
+      } else {
+        checkBackground(p);
+      }
+    }
+}
+
+namespace {
+
+// A straight horizontal strand from x = 12 to x = 52 at y = 32.3 (screen units = pixels) with
+// width w, seen face-on: its alpha sums to w * 40 pixels.
+std::string strandScene(const std::string& basis, float width, const std::string& shadingRate) {
+  std::string curves;
+  if (basis == "linear") {
+    curves = "Curves \"linear\" [2] \"nonperiodic\" \"P\" [12 32.3 5  52 32.3 5]";
+  } else if (basis == "bezier") {
+    curves = "Basis \"bezier\" 3 \"bezier\" 3\n"
+             "Curves \"cubic\" [4] \"nonperiodic\" \"P\" "
+             "[12 32.3 5  25.3333 32.3 5  38.6667 32.3 5  52 32.3 5]";
+  } else {  // b-spline: a uniform collinear control polygon; the segment spans P1+..P2 thirds
+    // Control points a, a+d, a+2d, a+3d give a curve from a+d to a+2d: a = -28, d = 40.
+    curves = "Basis \"b-spline\" 1 \"b-spline\" 1\n"
+             "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-28 32.3 5  12 32.3 5  52 32.3 5  92 32.3 5]";
+  }
+  return "version 3.04\nFormat 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+         "ShadingRate " + shadingRate + "\nProjection \"orthographic\"\nScreenWindow 0 64 0 64\n"
+         "WorldBegin\nColor [1 1 1]\nSurface \"constant\"\n" + curves +
+         " \"constantwidth\" [" + std::to_string(width) + "]\nWorldEnd\n";
+}
+
+double alphaSum(const reyes::Framebuffer& fb) {
+  double sum = 0;
+  for (const reyes::Pixel& p : fb.pixels()) sum += p.a;
+  return sum;
+}
+
+}  // namespace
+
+TEST_CASE("a straight strand's alpha sums to width times length", "[render][analytic][curves]") {
+  for (const char* basis : {"linear", "bezier", "b-spline"})
+    for (const char* rate : {"0.25", "1", "4"})
+      for (const float width : {0.5f, 2.0f}) {
+        INFO("basis " << basis << ", ShadingRate " << rate << ", width " << width);
+        const auto r = renderRib(strandScene(basis, width, rate));
+        REQUIRE(r.errors == 0);
+        INFO(r.messages);
+        CHECK(alphaSum(r.image) == Approx(width * 40.0).epsilon(0.01));
+        // Constant white: where the strand covers a pixel fully, colour equals alpha equals 1.
+        for (const reyes::Pixel& p : r.image.pixels()) {
+          CHECK(p.r == Approx(p.a).margin(1e-6));
+          CHECK(p.a <= 1.0f + 1e-6f);
+        }
+      }
+}
+
+TEST_CASE("semi-transparent strands composite front to back", "[render][analytic][opacity]") {
+  // Red (Os 0.5) at z = 2 over green (Os 0.5) at z = 3, both constant: where they cross,
+  // premultiplied colour = 0.5*red + 0.5*0.5*green and alpha = 0.75.
+  const std::string rib =
+      "version 3.04\nFormat 32 32 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nShadingRate 1\n"
+      "Projection \"orthographic\"\nScreenWindow 0 32 0 32\nWorldBegin\nOpacity [0.5 0.5 0.5]\n"
+      "Surface \"constant\"\n"
+      "AttributeBegin\nColor [0 1 0]\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [14 2 3  14 30 3] \"constantwidth\" [4]\n"
+      "AttributeEnd\n"
+      "AttributeBegin\nColor [1 0 0]\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [2 18 2  30 18 2] \"constantwidth\" [4]\n"
+      "AttributeEnd\nWorldEnd\n";
+  const auto r = renderRib(rib);
+  REQUIRE(r.errors == 0);
+  // Rows 12..15 are the red strand, columns 12..15 the green one.
+  for (int y = 12; y < 16; ++y)
+    for (int x = 12; x < 16; ++x) {
+      INFO("pixel " << x << ", " << y);
+      const reyes::Pixel& p = r.image.at(x, y);
+      CHECK(p.r == Approx(0.5).margin(1e-5));
+      CHECK(p.g == Approx(0.25).margin(1e-5));
+      CHECK(p.b == Approx(0.0).margin(1e-6));
+      CHECK(p.a == Approx(0.75).margin(1e-5));
+    }
+  const reyes::Pixel& redOnly = r.image.at(4, 13);
+  CHECK(redOnly.r == Approx(0.5).margin(1e-5));
+  CHECK(redOnly.a == Approx(0.5).margin(1e-5));
+  const reyes::Pixel& greenOnly = r.image.at(13, 4);
+  CHECK(greenOnly.g == Approx(0.5).margin(1e-5));
+  CHECK(greenOnly.a == Approx(0.5).margin(1e-5));
+}

@@ -1,0 +1,194 @@
+// Degenerate geometry (testing.md): zero width, zero-length segments and strands, a single-point
+// strand, coordinates that overflow, a strand through the eye, tight curls. The render completes,
+// no pixel is non-finite, every bad strand is reported once, nonfinite_samples is reported.
+#include <regex>
+#include <string>
+
+#include "render_test_support.h"
+
+namespace {
+
+const char* kHeader =
+    "version 3.04\nFormat 64 64 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\nShadingRate 1\n"
+    "Projection \"perspective\" \"fov\" [40]\nWorldBegin\nSurface \"hair\"\nColor [0.5 0.4 0.3]\n";
+
+// Valid but degenerate: line numbers below are those of the text (kHeader has 9 lines).
+const char* kDegenerate =
+    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 5  1 0 5] \"constantwidth\" [0]\n"  // 10
+    "Curves \"linear\" [3 2] \"nonperiodic\" \"P\" [-1 0.5 5  -1 0.5 5  1 0.5 5   0 -0.5 5  0 -0.5 5]"
+    " \"constantwidth\" [0.05]\n"                                                              // 11
+    "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [0 1 5  0 1 5  0 1 5  0 1 5] \"constantwidth\" [0.05]\n"  // 12
+    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.2 -1  0 -0.2 3] \"constantwidth\" [0.05]\n"  // 13
+    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0  0.3 0.3 4] \"constantwidth\" [0.05]\n"      // 14
+    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [1e38 0 5  -1e38 0 5] \"constantwidth\" [0.05]\n"   // 15
+    "Basis \"b-spline\" 1 \"b-spline\" 1\n"                                                        // 16
+    "Curves \"cubic\" [12] \"nonperiodic\" \"P\" [0.01 0 5  -0.005 0.00866 5.01  -0.005 -0.00866 5.02"
+    "  0.01 0 5.03  -0.005 0.00866 5.04  -0.005 -0.00866 5.05  0.01 0 5.06  -0.005 0.00866 5.07"
+    "  -0.005 -0.00866 5.08  0.01 0 5.09  -0.005 0.00866 5.10  -0.005 -0.00866 5.11]"
+    " \"constantwidth\" [0.02]\n"                                                                  // 17
+    "Basis \"bezier\" 3 \"bezier\" 3\n"                                                            // 18
+    "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-0.5 -0.6 5  0.5 -0.6 5  -0.5 -0.6 5  0.5 -0.6 5]"
+    " \"constantwidth\" [0.03]\n"                                                                  // 19: cusps
+    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 -1 5  1 -1 5] \"varying float width\" [0.1 -0.1]\n"  // 20
+    "WorldEnd\n";
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+void checkImage(const reyes::Framebuffer& fb) {
+  int bad = 0;
+  for (const reyes::Pixel& p : fb.pixels()) {
+    bad += !std::isfinite(p.r) || !std::isfinite(p.g) || !std::isfinite(p.b) || !std::isfinite(p.a);
+    bad += std::isnan(p.z);
+    bad += p.a < 0 || p.a > 1.0001f;
+  }
+  CHECK(bad == 0);
+}
+
+}  // namespace
+
+TEST_CASE("degenerate strands render without non-finite pixels", "[render][degenerate]") {
+  const std::string rib = std::string(kHeader) + kDegenerate;
+  for (const int threads : {1, 2}) {
+    INFO("threads " << threads);
+    const auto r = rtest::renderRib(
+        rib, [=](reyes::Camera&, reyes::RenderOptions& o) { o.threads = threads; }, "degen.rib");
+    INFO(r.messages);
+    REQUIRE(r.loaded);
+    REQUIRE(r.errors == 0);
+    REQUIRE(r.image.width() == 64);
+    checkImage(r.image);
+    CHECK(r.stats.shading.nonfiniteSamples == 0);
+    CHECK(r.stats.hider.nonFinite + r.stats.hider.nonFiniteSamples + r.stats.hider.nonFinitePixels ==
+          0);
+    // Each bad strand reported exactly once, at its request.
+    CHECK(count(r.messages, "degen.rib:11:1: warning:") == 1);  // the zero-length second curve
+    CHECK(count(r.messages, "degen.rib:12:1: warning:") == 1);  // all control points coincide
+    CHECK(count(r.messages, "degen.rib:20:1: warning:") == 1);  // negative width
+    CHECK(count(r.messages, "warning:") == 3);
+    // The good part of the strand with a zero-length segment (line 11) is drawn: y = 0.5 at
+    // z = 5 is raster row 32 - 0.1 / tan(20 deg) * 32 = 23.2.
+    double alphaRow = 0;
+    for (int x = 0; x < 64; ++x) alphaRow += r.image.at(x, 23).a;
+    CHECK(alphaRow > 1);
+  }
+}
+
+TEST_CASE("degenerate strands: --stats reports nonfinite_samples", "[render][degenerate][cli]") {
+  rtest::TempDir dir;
+  const std::string scene = dir.file("degen.rib"), out = dir.file("degen.exr"),
+                    stats = dir.file("stats.json");
+  rtest::writeText(scene, std::string(kHeader) + kDegenerate);
+  const auto r = rtest::runRender(
+      "-q --stats " + rtest::quoted(stats) + " -o " + rtest::quoted(out) + " " + rtest::quoted(scene),
+      dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string json = rtest::readText(stats);
+  std::smatch m;
+  REQUIRE(std::regex_search(json, m, std::regex("\"nonfinite_samples\"\\s*:\\s*([0-9]+)")));
+  CHECK(std::stoull(m[1]) == 0);
+  const auto image = rtest::readImage(out);
+  REQUIRE(image.ok);
+  for (const float v : image.pixels) REQUIRE(std::isfinite(v));  // Z: largest float, not inf
+}
+
+TEST_CASE("single-point linear strands are errors, reported once each", "[render][degenerate]") {
+  const std::string rib =
+      "version 3.04\nFormat 32 32 1\nWorldBegin\n"
+      "Curves \"linear\" [1] \"nonperiodic\" \"P\" [0 0 5] \"constantwidth\" [0.1]\n"
+      "Curves \"linear\" [2 1] \"nonperiodic\" \"P\" [0 0 5 1 0 5 0 1 5] \"constantwidth\" [0.1]\n"
+      "Curves \"cubic\" [3] \"nonperiodic\" \"P\" [0 0 5 1 0 5 0 1 5] \"constantwidth\" [0.1]\n"
+      "WorldEnd\n";
+  const auto r = rtest::renderRib(rib, {}, "single.rib");
+  INFO(r.messages);
+  CHECK(r.errors == 3);
+  CHECK(count(r.messages, "single.rib:4:1: error:") == 1);
+  CHECK(count(r.messages, "single.rib:5:1: error:") == 1);
+  CHECK(count(r.messages, "single.rib:6:1: error:") == 1);  // a cubic needs 4
+
+  rtest::TempDir dir;
+  const std::string scene = dir.file("single.rib"), out = dir.file("out.exr");
+  rtest::writeText(scene, rib);
+  const auto cli = rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
+  CHECK(cli.status == 1);
+  CHECK_FALSE(rtest::fs::exists(out));
+}
+
+TEST_CASE("points that overflow after the transform are rejected, not rendered",
+          "[render][degenerate]") {
+  // 1e38 * 1e30 is infinite in camera space: an error at the request, exit 1, no image.
+  const std::string rib =
+      std::string(kHeader) +
+      "TransformBegin\nScale 1e30 1e30 1e30\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [1e38 0 1e38  -1e38 1e38 1e38]"
+      " \"constantwidth\" [1]\nTransformEnd\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 5  1 0 5] \"constantwidth\" [0.05]\n"
+      "WorldEnd\n";
+  const auto r = rtest::renderRib(rib, {}, "overflow.rib");
+  INFO(r.messages);
+  CHECK(r.errors == 1);
+  CHECK(count(r.messages, "overflow.rib:12:1: error:") == 1);
+
+  rtest::TempDir dir;
+  const std::string scene = dir.file("overflow.rib"), out = dir.file("out.exr");
+  rtest::writeText(scene, rib);
+  const auto cli = rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
+  CHECK(cli.status == 1);
+  CHECK_FALSE(rtest::fs::exists(out));
+}
+
+TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
+          "[render][degenerate]") {
+  // Orthographic: a strand from the eye plane z = 0 (and behind it) is just a strand; a width of
+  // 1e30 makes huge micropolygons. The hider must not produce NaN coverage.
+  const std::string rib =
+      "version 3.04\nFormat 32 32 1\nPixelSamples 2 2\nShadingRate 1\nProjection \"orthographic\"\n"
+      "WorldBegin\nSurface \"hair\"\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.5 0  0 0.5 0] \"constantwidth\" [0.1]\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0.5 -0.5 -2  0.5 0.5 2] \"constantwidth\" [0.1]\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1e30 0 3  1e30 0 3] \"constantwidth\" [1e30]\n"
+      "WorldEnd\n";
+  const auto r = rtest::renderRib(rib, {}, "huge.rib");
+  INFO(r.messages);
+  REQUIRE(r.loaded);
+  checkImage(r.image);
+  CHECK(r.stats.shading.nonfiniteSamples == 0);
+}
+
+// Regression: Curves with Surface "matte" -- or with no Surface at all, i.e. the default
+// surface -- used to crash the renderer in reyes::shadeGrid (the matte shader read surface
+// normals a curve grid does not have), e.g.
+//   version 3.04  Format 32 32 1  PixelSamples 2 2  ShadingRate 1  Projection "orthographic"
+//   WorldBegin  Surface "matte"
+//   Curves "linear" [2] "nonperiodic" "P" [0 -0.5 3  0 0.5 3] "constantwidth" [0.1]  WorldEnd
+// Same with "N" given. Surface "hair" and "constant" on the same strand work. Expected: exit 0
+// and a finite image (matte: Kd*Cs*cos under the headlight). Run in a subprocess so the crash
+// could not take the test executable down.
+TEST_CASE("matte and default-surface curves render without crashing",
+          "[render][degenerate][cli]") {
+  const std::string head =
+      "version 3.04\nFormat 32 32 1\nPixelSamples 2 2\nShadingRate 1\n"
+      "Projection \"orthographic\"\nWorldBegin\n";
+  const std::string strand =
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.5 3  0 0.5 3] \"constantwidth\" [0.1]";
+  for (const std::string& body : {"Surface \"matte\"\n" + strand + "\n", strand + "\n",
+                                  "Surface \"matte\"\n" + strand + " \"N\" [0 0 -1  0 0 -1]\n"}) {
+    INFO(body);
+    rtest::TempDir dir;
+    const std::string scene = dir.file("matte_curve.rib"), out = dir.file("out.exr");
+    rtest::writeText(scene, head + body + "WorldEnd\n");
+    const auto r =
+        rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
+    INFO(r.err);
+    CHECK(r.status == 0);  // got 139 (SIGSEGV)
+    if (r.status == 0) {
+      const auto image = rtest::readImage(out);
+      REQUIRE(image.ok);
+      for (const float v : image.pixels) REQUIRE(std::isfinite(v));
+    }
+  }
+}

@@ -1,0 +1,98 @@
+// Fixed seed: bit-identical pixels (colour, alpha and depth) twice and for 1 vs 2 threads
+// (interface.md §3). Pixels are compared, not files: EXRs carry their render time.
+#include <string>
+
+#include "render_test_support.h"
+
+namespace {
+
+// `rib` with its Format line replaced, to keep the renders small.
+std::string withFormat(std::string rib, const std::string& format) {
+  const size_t at = rib.find("\nFormat ");
+  REQUIRE(at != std::string::npos);
+  const size_t end = rib.find('\n', at + 1);
+  return rib.replace(at + 1, end - at - 1, format);
+}
+
+reyes::OptionOverrides threadsAndSeed(int threads, uint64_t seed) {
+  return [=](reyes::Camera&, reyes::RenderOptions& o) {
+    o.threads = threads;
+    o.seed = seed;
+  };
+}
+
+void checkDeterministic(const std::string& rib, const std::string& sourceName, uint64_t seed) {
+  const auto one = rtest::renderRib(rib, threadsAndSeed(1, seed), sourceName);
+  REQUIRE(one.errors == 0);
+  INFO(one.messages);
+  REQUIRE(one.image.width() > 0);
+  const auto two = rtest::renderRib(rib, threadsAndSeed(2, seed), sourceName);
+  const auto twoAgain = rtest::renderRib(rib, threadsAndSeed(2, seed), sourceName);
+  const auto oneAgain = rtest::renderRib(rib, threadsAndSeed(1, seed), sourceName);
+  CHECK(one.stats.threads == 1);
+  CHECK(two.stats.threads == 2);
+
+  double alpha = 0;
+  for (const reyes::Pixel& p : one.image.pixels()) alpha += p.a;
+  REQUIRE(alpha > 10);  // the scene is not empty
+
+  CHECK(rtest::differingPixels(one.image, two.image) == 0);
+  CHECK(rtest::differingPixels(two.image, twoAgain.image) == 0);
+  CHECK(rtest::differingPixels(one.image, oneAgain.image) == 0);
+  CHECK(one.stats.shading.shadingPoints == two.stats.shading.shadingPoints);
+  CHECK(one.stats.micropolygons == two.stats.micropolygons);
+}
+
+}  // namespace
+
+TEST_CASE("hairgen hair: same seed, 1 and 2 threads, bit-identical", "[render][determinism]") {
+  rtest::TempDir dir;
+  const std::string rib = dir.file("hair.rib");
+  const auto gen = rtest::run(HAIRGEN_PATH,
+                              "--strands 300 --segments 16 --seed 3 -o " + rtest::quoted(rib), dir);
+  REQUIRE(gen.status == 0);
+  const std::string text = withFormat(rtest::readText(rib), "Format 200 120 1");
+  checkDeterministic(text, rib, 0);
+  checkDeterministic(text, rib, 12345);
+}
+
+TEST_CASE("hairball example at low resolution: 1 and 2 threads bit-identical",
+          "[render][determinism]") {
+  const std::string path = std::string(EXAMPLES_DIR) + "/hairball.rib";
+  const std::string text = withFormat(rtest::readText(path), "Format 128 72 1");
+  checkDeterministic(text, path, 7);
+}
+
+TEST_CASE("different seeds give different images", "[render][determinism]") {
+  // Guards the test above against a seed that is silently ignored: the jittered sample
+  // positions depend on the seed, so sub-pixel hair must change.
+  rtest::TempDir dir;
+  const std::string rib = dir.file("hair.rib");
+  REQUIRE(rtest::run(HAIRGEN_PATH, "--strands 200 --seed 1 -o " + rtest::quoted(rib), dir).status ==
+          0);
+  const std::string text = withFormat(rtest::readText(rib), "Format 160 90 1");
+  const auto a = rtest::renderRib(text, threadsAndSeed(2, 1), rib);
+  const auto b = rtest::renderRib(text, threadsAndSeed(2, 2), rib);
+  REQUIRE(a.errors == 0);
+  CHECK(rtest::differingPixels(a.image, b.image) > 0);
+}
+
+TEST_CASE("render CLI: --threads 1 and 2 with the same --seed write identical pixels",
+          "[render][determinism][cli]") {
+  rtest::TempDir dir;
+  const std::string rib = dir.file("hair.rib");
+  REQUIRE(rtest::run(HAIRGEN_PATH, "--strands 200 --seed 4 -o " + rtest::quoted(rib), dir).status ==
+          0);
+  rtest::writeText(rib, withFormat(rtest::readText(rib), "Format 160 90 1"));
+  const std::string a = dir.file("a.exr"), b = dir.file("b.exr");
+  REQUIRE(rtest::runRender("-q --threads 1 --seed 9 -o " + rtest::quoted(a) + " " + rtest::quoted(rib),
+                           dir).status == 0);
+  REQUIRE(rtest::runRender("-q --threads 2 --seed 9 -o " + rtest::quoted(b) + " " + rtest::quoted(rib),
+                           dir).status == 0);
+  const auto ia = rtest::readImage(a), ib = rtest::readImage(b);
+  REQUIRE(ia.ok);
+  REQUIRE(ib.ok);
+  CHECK(ia.spec.nchannels == ib.spec.nchannels);
+  REQUIRE(ia.pixels.size() == ib.pixels.size());
+  CHECK(std::memcmp(ia.pixels.data(), ib.pixels.data(), ia.pixels.size() * sizeof(float)) == 0);
+}
