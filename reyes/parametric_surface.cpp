@@ -80,7 +80,7 @@ SurfacePatch::SurfacePatch(std::shared_ptr<const ParametricSurface> surface, int
       surface_(std::move(surface)),
       patch_(patch),
       range_(range),
-      bound_(surface_->bound(patch_, range_)) {}
+      bound_(surface_->bound(patch_, overlappingRange())) {}
 
 std::optional<DiceResolution> SurfacePatch::diceResolution(const Camera& camera) const {
   const IsoLengths raster = isoLengths(*surface_, patch_, range_, [&](Vec3 p) {
@@ -119,16 +119,16 @@ void SurfacePatch::split(std::vector<std::unique_ptr<Primitive>>& out) const {
       std::make_unique<SurfacePatch>(surface_, patch_, second, attributes(), childKey(key(), 1)));
 }
 
-ParamRange SurfacePatch::overlappingRange(int nu, int nv) const {
+ParamRange SurfacePatch::overlappingRange() const {
   // Neighbouring pieces of a split patch are diced at their own rates, so a shared edge has
   // vertices on the surface on one side (T-junctions) and chords on the other, leaving pinholes
-  // where the surface curves. Edges inside the patch reach a quarter micropolygon over the
-  // seam; the patch's own boundary stays where it is. (The grid then extends that far past the
-  // piece's bound, well within the pixel of slack with which the renderer assigns buckets.)
-  constexpr float kOverlap = 0.25f;
+  // where the iso-lines curve. Edges inside the patch reach 1/64 of the piece over the seam (a
+  // quarter micropolygon of a 16 x 16 grid; the gaps are far narrower); the patch's own boundary
+  // stays where it is. The bound covers the overlap.
+  constexpr float kOverlap = 1.0f / 64;
   ParamRange r = range_;
-  const float du = kOverlap * (range_.u1 - range_.u0) / nu;
-  const float dv = kOverlap * (range_.v1 - range_.v0) / nv;
+  if (surface_->isolinesAreStraight()) return r;
+  const float du = kOverlap * (range_.u1 - range_.u0), dv = kOverlap * (range_.v1 - range_.v0);
   if (r.u0 > 0) r.u0 = std::max(0.0f, r.u0 - du);
   if (r.u1 < 1) r.u1 = std::min(1.0f, r.u1 + du);
   if (r.v0 > 0) r.v0 = std::max(0.0f, r.v0 - dv);
@@ -149,7 +149,7 @@ std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
   grid->attributes = attributes();
   grid->key = key();
   grid->resize(static_cast<size_t>(nu + 1) * (nv + 1));
-  const ParamRange r = overlappingRange(nu, nv);
+  const ParamRange r = overlappingRange();
   for (int j = 0; j <= nv; ++j) {
     const float v = lerp(static_cast<float>(j) / nv, r.v0, r.v1);
     for (int i = 0; i <= nu; ++i) {

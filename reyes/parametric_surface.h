@@ -41,6 +41,9 @@ class ParametricSurface {
   virtual SurfacePoint evaluate(int patch, float u, float v) const = 0;
   // A camera-space bound containing every point the patch evaluates to over `range`.
   virtual Bound3 bound(int patch, const ParamRange& range) const = 0;
+  // True when every u and v line is straight (bilinear patches): then pieces diced at different
+  // rates meet without gaps, and their grids need not overlap.
+  virtual bool isolinesAreStraight() const { return false; }
 };
 
 // The outcome of a surface factory: its primitives, or an error when the request is rejected.
@@ -80,7 +83,7 @@ class SurfacePatch final : public Primitive {
   // ceil(longest raster length of a sampled iso-line / sqrt(shadingRate)), at least 1. Null
   // when a sample does not project to a finite raster position.
   std::optional<DiceResolution> diceResolution(const Camera& camera) const;
-  ParamRange overlappingRange(int nu, int nv) const;
+  ParamRange overlappingRange() const;
 
   const ParamRange& range() const { return range_; }
 

@@ -34,6 +34,7 @@ struct CornerValues {
 
 // The patches of every face of a request, camera space.
 struct BilinearPatchSet final : ParametricSurface {
+  bool isolinesAreStraight() const override { return true; }
   std::vector<Corners<Vec3>> P;
   std::vector<Corners<Vec3>> N;  // empty: geometric normals
   CornerValues<Color> Cs, Os;

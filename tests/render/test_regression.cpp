@@ -12,7 +12,7 @@
 
 #include "reyes/image_output.h"
 #include "render_test_support.h"
-#include "tests/reyes_core/image_compare.h"
+#include "tests/reyes/image_compare.h"
 
 namespace {
 

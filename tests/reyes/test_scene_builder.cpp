@@ -15,7 +15,7 @@
 #include "reyes/delayed_archive.h"
 #include "reyes/scene_builder.h"
 #include "shading/rng.h"
-#include "tests/reyes/test_helpers.h"
+#include "tests/rib/test_helpers.h"
 
 namespace {
 

@@ -870,7 +870,12 @@ TEST_CASE("SubdivisionMesh: a flat grid subdivides to its plane", "[surfaces][su
     });
     REQUIRE(xLo == Approx(-2).margin(1e-5));
     REQUIRE(xHi == Approx(2).margin(1e-5));
-    REQUIRE(cameraArea(grids) == Approx(16).epsilon(1e-4));
+    // Pieces of a split limit patch overlap by 1/64 of their size at interior seams (so that
+    // T-junctions leave no cracks; tests/render checks the coverage), so the summed grid area
+    // exceeds the plane's 16 by at most 4/64 per level of splitting, never falls short of it.
+    const float area = cameraArea(grids);
+    REQUIRE(area >= 16 * (1 - 1e-4f));
+    REQUIRE(area <= 16 * (1 + 0.25f));
   }
 
   SECTION("without interpolateboundary the boundary faces are not drawn") {
