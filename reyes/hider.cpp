@@ -45,6 +45,7 @@ HiderStats& HiderStats::operator+=(const HiderStats& o) {
   micropolygons += o.micropolygons;
   clipped += o.clipped;
   nonFinite += o.nonFinite;
+  backFacing += o.backFacing;
   samples += o.samples;
   sampleTests += o.sampleTests;
   fragments += o.fragments;
@@ -253,6 +254,18 @@ QuadCorners quadCorners(const ShadingGrid& grid, uint32_t m) {
   return {{a, a + 1, a + row + 1, a + row}, {a, a + 1, a + row + 1, a + row}};
 }
 
+// Sides 1: a surface micropolygon whose normal points away from the eye is not drawn.
+bool backFacingOneSided(const Camera& camera, const ShadingGrid& grid, const QuadCorners& q) {
+  if (grid.kind != GridKind::Surface || !grid.attributes || grid.attributes->sides != 1)
+    return false;
+  Vec3 n;
+  for (const size_t v : q.shading) n += grid.N[v];
+  const Vec3 viewRay = camera.projection == ProjectionType::Perspective
+                           ? grid.P[q.shading[0]]
+                           : Vec3{0, 0, 1};
+  return dot(n, viewRay) > 0;
+}
+
 }  // namespace
 
 void BucketHider::hide(const ShadingGrid& grid) {
@@ -295,6 +308,10 @@ void BucketHider::hideMicropolygon(const ShadingGrid& grid, uint32_t m, uint32_t
   }
   if (x1 < regionX0_ || x0 >= regionX0_ + regionW_ || y1 < regionY0_ || y0 >= regionY0_ + regionH_)
     return;
+  if (backFacingOneSided(camera_, grid, q)) {
+    ++stats_.backFacing;
+    return;
+  }
 
   Corner corners[4];
   for (int k = 0; k < 4; ++k) {

@@ -55,6 +55,7 @@ struct HiderStats {
   uint64_t micropolygons = 0;     // given to hide()
   uint64_t clipped = 0;           // dropped for a corner outside [nearClip, farClip]
   uint64_t nonFinite = 0;         // dropped for a non-finite position, Ci or Oi
+  uint64_t backFacing = 0;        // dropped as the back of a one-sided (Sides 1) surface
   uint64_t samples = 0;           // samples owned, filter margin included
   uint64_t sampleTests = 0;       // point-in-triangle tests
   uint64_t fragments = 0;         // fragments that passed the depth test into a list

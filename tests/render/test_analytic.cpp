@@ -238,3 +238,31 @@ TEST_CASE("semi-transparent strands composite front to back", "[render][analytic
   CHECK(greenOnly.g == Approx(0.5).margin(1e-5));
   CHECK(greenOnly.a == Approx(0.5).margin(1e-5));
 }
+
+TEST_CASE("Sides 1 hides the back of a surface, Sides 2 shows it", "[render][analytic]") {
+  // The camera at the centre of a sphere sees only its inside: the back of a surface whose
+  // front is outside. From outside, the front is seen with either setting.
+  const auto scene = [](const std::string& sides, float distance) {
+    return "version 3.04\nFormat 16 16 1\nPixelSamples 2 2\nPixelFilter \"box\" 1 1\n"
+           "Projection \"perspective\" \"fov\" [60]\nWorldBegin\nSides " + sides +
+           "\nTranslate 0 0 " + std::to_string(distance) +
+           "\nSurface \"constant\"\nSphere 5 -5 5 360\nWorldEnd\n";
+  };
+  const auto meanAlpha = [](const rtest::InProcessRender& r) {
+    double sum = 0;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) sum += r.image.at(x, y).a;
+    return sum / 256;
+  };
+  const auto insideOneSided = renderRib(scene("1", 0));
+  const auto insideTwoSided = renderRib(scene("2", 0));
+  const auto outsideOneSided = renderRib(scene("1", 40));
+  const auto outsideTwoSided = renderRib(scene("2", 40));
+  REQUIRE(insideOneSided.errors == 0);
+  CHECK(meanAlpha(insideOneSided) == 0);
+  CHECK(meanAlpha(insideTwoSided) == Approx(1));
+  CHECK(insideOneSided.stats.hider.backFacing > 0);
+  CHECK(meanAlpha(outsideOneSided) > 0.02);  // a disc about 1.7 pixels in radius
+  CHECK(meanAlpha(outsideOneSided) == Approx(meanAlpha(outsideTwoSided)));
+  CHECK(outsideOneSided.stats.hider.backFacing > 0);  // its far half
+}
