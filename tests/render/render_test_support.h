@@ -2,6 +2,8 @@
 // binary, temporary directories and reading images back with OpenImageIO.
 #pragma once
 
+#include "tests/temp_dir.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,26 +28,7 @@ namespace rtest {
 
 namespace fs = std::filesystem;
 
-// A fresh directory under the system temp dir, removed when the object dies.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "test_render_XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using TempDir = ::tests::TempDir;
 
 inline void writeText(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);

@@ -627,7 +627,7 @@ Sphere 0.5 -0.5 0.5 360
     CHECK(scene.camera.xResolution == 640);
   }
   SECTION("a missing archive is an error at the Procedural") {
-    std::filesystem::remove(dir.path("hair.rib"));
+    std::filesystem::remove(dir.file("hair.rib"));
     pieces.clear();
     archive->split(pieces);
     CHECK(pieces.empty());

@@ -33,9 +33,9 @@ TEST_CASE("ReadArchive inlines an archive, relative to the including file", "[ri
   CHECK(run->renderer.transcript() == "WorldBegin\nSphere 1 -1 1 360\nDisk 0 1 360\nWorldEnd\n");
   REQUIRE(run->renderer.calls.size() == 4);
   const SourceLocation& disk = run->renderer.calls[2].location;
-  CHECK(disk.str() == dir.path("sub/c.rib") + ":1:1");
+  CHECK(disk.str() == dir.file("sub/c.rib") + ":1:1");
   REQUIRE(disk.file->includedFrom);
-  CHECK(disk.file->includedFrom->str() == dir.path("sub/b.rib") + ":2:1");
+  CHECK(disk.file->includedFrom->str() == dir.file("sub/b.rib") + ":2:1");
   CHECK(disk.file->depth() == 3);
 }
 
@@ -54,13 +54,13 @@ TEST_CASE("errors in archives show the include chain", "[rib][archive]") {
   dir.write("sub/b.rib", "# b\nReadArchive \"c.rib\"\n");
   dir.write("sub/c.rib", "Sphere 1 -1 1 360\n   Translate 1 2\n");
   auto run = parseAt(main);
-  CHECK(run->diag.str() == dir.path("sub/c.rib") +
+  CHECK(run->diag.str() == dir.file("sub/c.rib") +
                                ":3:1: error: Translate: expected a number, found end of input\n"
                                "  included from " +
-                               dir.path("sub/b.rib") +
+                               dir.file("sub/b.rib") +
                                ":2:1\n"
                                "  included from " +
-                               dir.path("main.rib") + ":3:3\n" + dir.path("main.rib") +
+                               dir.file("main.rib") + ":3:3\n" + dir.file("main.rib") +
                                ":4:1: error: unknown request \"Bogus\"\n");
   CHECK_FALSE(run->ok);
 }
@@ -80,7 +80,7 @@ TEST_CASE("an archive that reads itself is a cycle", "[rib][archive]") {
   std::string a = dir.write("a.rib", "ReadArchive \"./a.rib\"\n");
   auto run = parseAt(a);
   CHECK(run->diag.str() ==
-        a + ":1:1: error: archive cycle: " + a + " -> " + dir.path("./a.rib") + "\n");
+        a + ":1:1: error: archive cycle: " + a + " -> " + dir.file("./a.rib") + "\n");
 }
 
 // "f7.rib", built without `"literal" + std::string&&`, which trips GCC 12's bogus -Wrestrict.
@@ -96,10 +96,10 @@ TEST_CASE("archives nest at most maxArchiveDepth deep", "[rib][archive]") {
   const int files = maxArchiveDepth + 5;
   for (int i = 0; i < files; ++i)
     dir.write(chainFile(i), "Identity ReadArchive \"" + chainFile(i + 1) + "\"");
-  auto run = parseAt(dir.path(chainFile(0)));
+  auto run = parseAt(dir.file(chainFile(0)));
   std::vector<Diagnostic> messages = run->diag.messages();
   REQUIRE(messages.size() == 1);
-  CHECK(messages[0].location.str() == dir.path(chainFile(maxArchiveDepth - 1)) + ":1:10");
+  CHECK(messages[0].location.str() == dir.file(chainFile(maxArchiveDepth - 1)) + ":1:10");
   CHECK(messages[0].message == "archives nested more than 64 deep");
   CHECK(run->renderer.calls.size() == static_cast<std::size_t>(maxArchiveDepth));
 }
@@ -108,7 +108,7 @@ TEST_CASE("a missing archive is an error at the ReadArchive", "[rib][archive]") 
   test::TempDir dir;
   std::string main = dir.write("main.rib", "Identity\nReadArchive \"nope.rib\"\nSides 2\n");
   auto run = parseAt(main);
-  CHECK(run->diag.str() == main + ":2:1: error: cannot read \"" + dir.path("nope.rib") +
+  CHECK(run->diag.str() == main + ":2:1: error: cannot read \"" + dir.file("nope.rib") +
                                "\": No such file or directory\n");
   CHECK(run->renderer.transcript() == "Identity\nSides 2\n");
 }
@@ -118,7 +118,7 @@ TEST_CASE("only regular files are read", "[rib][archive]") {
   dir.write("sub/x.rib", "");
   std::string main = dir.write("main.rib", "ReadArchive \"sub\"\nReadArchive \"/dev/zero\"\n");
   auto run = parseAt(main);
-  CHECK(run->diag.str() == main + ":1:1: error: cannot read \"" + dir.path("sub") +
+  CHECK(run->diag.str() == main + ":1:1: error: cannot read \"" + dir.file("sub") +
                                "\": not a regular file\n" + main +
                                ":2:1: error: cannot read \"/dev/zero\": not a regular file\n");
 }
@@ -137,8 +137,8 @@ TEST_CASE("an archive name with a NUL byte is refused", "[rib][archive]") {
 
 TEST_CASE("a missing top-level file is an error at the file", "[rib][archive]") {
   test::TempDir dir;
-  auto run = parseAt(dir.path("none.rib"));
-  CHECK(run->diag.str() == dir.path("none.rib") + ": error: cannot read \"" + dir.path("none.rib") +
+  auto run = parseAt(dir.file("none.rib"));
+  CHECK(run->diag.str() == dir.file("none.rib") + ": error: cannot read \"" + dir.file("none.rib") +
                                "\": No such file or directory\n");
   CHECK_FALSE(run->ok);
 }
@@ -148,7 +148,7 @@ TEST_CASE("binary data in an archive is reported with the chain", "[rib][archive
   std::string main = dir.write("main.rib", "ReadArchive \"bin.rib\"\nIdentity");
   dir.write("bin.rib", "Sides 1\n\x80\x81\x82");
   auto run = parseAt(main);
-  CHECK(run->diag.str() == dir.path("bin.rib") + ":2:1: error: binary RIB is not supported\n" +
+  CHECK(run->diag.str() == dir.file("bin.rib") + ":2:1: error: binary RIB is not supported\n" +
                                "  included from " + main + ":1:1\n");
   CHECK(run->renderer.transcript() == "Sides 1\nIdentity\n");
 }
@@ -159,7 +159,7 @@ TEST_CASE("declarations and open blocks carry across archives", "[rib][archive]"
       dir.write("main.rib", "AttributeBegin\nReadArchive \"a.rib\"\nSurface \"s\" \"gain\" 2\n");
   dir.write("a.rib", "Declare \"gain\" \"float\"\nAttributeEnd\nAttributeBegin\n");
   auto run = parseAt(main);
-  CHECK(run->diag.str() == dir.path("a.rib") +
+  CHECK(run->diag.str() == dir.file("a.rib") +
                                ":3:1: error: AttributeBegin without a matching AttributeEnd\n" +
                                "  included from " + main + ":2:1\n");
   CHECK(run->renderer.transcript() ==
@@ -174,16 +174,16 @@ TEST_CASE("a delayed archive parsed later shows the Procedural in its chain", "[
   auto run = parseAt(main);
   REQUIRE(run->renderer.calls.size() == 2);
   CHECK(run->renderer.calls[1].text ==
-        "Procedural \"DelayedReadArchive\" [\"" + dir.path("hair.rib") + "\"] [0 1 0 1 0 1]");
+        "Procedural \"DelayedReadArchive\" [\"" + dir.file("hair.rib") + "\"] [0 1 0 1 0 1]");
 
   // The renderer expands the archive when its bound is reached.
   const SourceLocation procedural = run->renderer.calls[1].location;
   test::RecordingRenderer expanded;
   Diagnostics diag;
-  CHECK_FALSE(parseFile(dir.path("hair.rib"), expanded, diag, &procedural));
+  CHECK_FALSE(parseFile(dir.file("hair.rib"), expanded, diag, &procedural));
   CHECK(expanded.transcript() ==
         "Curves \"linear\" [2] \"nonperiodic\" \"vertex point P\" [0 0 0 1 1 1]\n");
-  CHECK(diag.str() == dir.path("hair.rib") + ":1:53: error: unknown request \"Bogus\"\n" +
+  CHECK(diag.str() == dir.file("hair.rib") + ":1:53: error: unknown request \"Bogus\"\n" +
                           "  included from " + main + ":2:3\n");
 }
 
