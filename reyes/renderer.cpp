@@ -188,24 +188,26 @@ class BucketRenderer {
     BucketHider hider(scene_.camera, hiderOptions_, filter_, pixels);
 
     // Front to back by nearest depth; the key breaks ties so the order never depends on timing.
-    const auto later = [](const std::shared_ptr<Node>& a, const std::shared_ptr<Node>& b) {
+    // Nodes are held by their parents (roots by the renderer), and releases wait until the
+    // bucket is done, so plain pointers serve.
+    const auto later = [](const Node* a, const Node* b) {
       if (a->bound.lo.z != b->bound.lo.z) return a->bound.lo.z > b->bound.lo.z;
       return a->primitive->key() > b->primitive->key();
     };
-    std::priority_queue<std::shared_ptr<Node>, std::vector<std::shared_ptr<Node>>,
-                        decltype(later)>
-        queue(later);
+    std::priority_queue<Node*, std::vector<Node*>, decltype(later)> queue(later);
     for (const auto& root : roots_)
-      if (root->buckets.contains(bx, by)) queue.push(root);
+      if (root->buckets.contains(bx, by)) queue.push(root.get());
 
+    std::vector<Node*> lastVisits;  // nodes whose last bucket this is, in visiting order
     while (!queue.empty()) {
-      std::shared_ptr<Node> node = queue.top();
+      Node* node = queue.top();
       queue.pop();
-      visit(*node, bx, by, hider, stats, [&](std::shared_ptr<Node> child) {
-        queue.push(std::move(child));
-      });
-      if (bx == node->buckets.x1 && by == node->buckets.y1) release(*node);
+      visit(*node, bx, by, hider, stats, [&](Node* child) { queue.push(child); });
+      if (bx == node->buckets.x1 && by == node->buckets.y1) lastVisits.push_back(node);
     }
+    // Children were visited after their parents: release them first, since releasing a parent
+    // frees its children.
+    for (auto it = lastVisits.rbegin(); it != lastVisits.rend(); ++it) release(**it);
     const auto start = Clock::now();
     hider.resolve(image);
     stats.render.filterSeconds += secondsSince(start);
@@ -218,21 +220,20 @@ class BucketRenderer {
       ++stats.render.primitivesOccluded;
       return;
     }
-    std::shared_ptr<const ShadingGrid> grid;
-    std::vector<std::shared_ptr<Node>> children;
     {
       std::lock_guard lock(node.mutex);
       if (!node.expanded) expand(node, stats.render);
-      grid = node.grid;
-      children = node.children;
     }
-    if (grid) {
+    // From here the node's grid and children stay as they are until its last bucket releases
+    // them, and that bucket runs after every other bucket of the node's rectangle: they are
+    // read without the lock (which ordered this read after the expansion).
+    if (node.grid) {
       const auto start = Clock::now();
-      hider.hide(*grid);
+      hider.hide(*node.grid);
       stats.render.hideSeconds += secondsSince(start);
     }
-    for (auto& child : children)
-      if (child->buckets.contains(bx, by)) push(std::move(child));
+    for (const auto& child : node.children)
+      if (child->buckets.contains(bx, by)) push(child.get());
   }
 
   // Splits or dices and shades a node; called once per node, under its lock.
