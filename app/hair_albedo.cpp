@@ -6,6 +6,8 @@
 #include <numbers>
 #include <vector>
 
+#include "shading/quadrature.h"
+
 namespace app {
 namespace {
 
@@ -14,49 +16,20 @@ constexpr int kOrder = 8;  // Gauss-Legendre points per panel
 // 1/cos^2(theta_d) factor vary on this scale.
 constexpr double kMaxPanel = 2 * std::numbers::pi / 180;
 
-struct QuadratureRule {
-  std::array<double, kOrder> node{}, weight{};  // on [-1, 1]
-};
-
-// Nodes are the roots of the Legendre polynomial P_n, found by Newton's method from the
-// Chebyshev-like initial guesses; weights 2 / ((1 - x^2) P_n'(x)^2).
-QuadratureRule gaussLegendre() {
-  QuadratureRule rule;
-  for (int k = 0; k < kOrder; ++k) {
-    double x = std::cos(std::numbers::pi * (k + 0.75) / (kOrder + 0.5));
-    double derivative = 0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1, p1 = x;  // P_0, P_1; recurrence to P_n
-      for (int n = 2; n <= kOrder; ++n) {
-        const double p2 = ((2 * n - 1) * x * p1 - (n - 1) * p0) / n;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = kOrder * (x * p1 - p0) / (x * x - 1);
-      const double step = p1 / derivative;
-      x -= step;
-      if (std::abs(step) < 1e-15) break;
-    }
-    rule.node[k] = x;
-    rule.weight[k] = 2 / ((1 - x * x) * derivative * derivative);
-  }
-  return rule;
-}
-
 struct Node {
   double x, weight;
 };
 
 // Composite rule on [a, b] with `panels` equal panels.
 std::vector<Node> compositeRule(double a, double b, int panels) {
-  static const QuadratureRule rule = gaussLegendre();
+  static const std::vector<shading::QuadratureNode> rule = shading::gaussLegendre(kOrder, -1, 1);
   std::vector<Node> nodes;
   nodes.reserve(size_t(panels) * kOrder);
   const double h = (b - a) / panels;
   for (int p = 0; p < panels; ++p) {
     const double mid = a + (p + 0.5) * h;
     for (int k = 0; k < kOrder; ++k)
-      nodes.push_back({mid + 0.5 * h * rule.node[k], 0.5 * h * rule.weight[k]});
+      nodes.push_back({mid + 0.5 * h * rule[k].x, 0.5 * h * rule[k].weight});
   }
   return nodes;
 }

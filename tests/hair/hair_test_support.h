@@ -12,6 +12,7 @@
 
 #include "hair/hair_bsdf.h"
 #include "hair_reference.h"
+#include "shading/quadrature.h"
 #include "shading/sampling.h"
 
 namespace hairtest {
@@ -85,25 +86,12 @@ struct Rule {
   std::vector<double> x, w;
 };
 
-// n-point Gauss-Legendre on [a, b] (nodes by Newton's method on P_n).
+// n-point Gauss-Legendre on [a, b].
 inline Rule gaussLegendre(int n, double a, double b) {
   Rule r;
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::abs(dz) < 1e-16) break;
-    }
-    r.x.push_back(0.5 * (a + b) + 0.5 * (b - a) * z);
-    r.w.push_back((b - a) / ((1 - z * z) * dp * dp));
+  for (const shading::QuadratureNode& node : shading::gaussLegendre(n, a, b)) {
+    r.x.push_back(node.x);
+    r.w.push_back(node.weight);
   }
   return r;
 }
