@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -36,6 +37,13 @@ class TempDir {
     std::filesystem::create_directories(target.parent_path());
     std::ofstream(target, std::ios::binary) << text;
     return target.string();
+  }
+  // The names of the files and directories in it (to check that nothing was left behind).
+  std::set<std::string> entries() const {
+    std::set<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(path_))
+      names.insert(e.path().filename().string());
+    return names;
   }
 
  private:

@@ -2,7 +2,6 @@
 // failed writes that leave nothing behind, and the idiff regression helper.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -19,40 +18,14 @@
 #include "reyes/camera.h"
 #include "reyes/framebuffer.h"
 #include "reyes/image_output.h"
+#include "tests/temp_dir.h"
 
 using namespace reyes;
 namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh directory for one test, removed with everything in it afterwards.
-class ScratchDirectory {
- public:
-  ScratchDirectory() {
-    static int count = 0;
-    path_ = fs::temp_directory_path() /
-            ("reyes_image_output_" + std::to_string(getpid()) + "_" + std::to_string(count++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDirectory() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  ScratchDirectory(const ScratchDirectory&) = delete;
-  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::set<std::string> entries() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_))
-      names.insert(e.path().filename().string());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using ScratchDirectory = tests::TempDir;
 
 struct ReadImage {
   OIIO::ImageSpec spec;
