@@ -2,7 +2,6 @@
 // failed writes that leave nothing behind, and the idiff regression helper.
 #include <catch2/catch.hpp>
 
-
 #include <array>
 #include <cmath>
 #include <filesystem>
