@@ -42,3 +42,8 @@ target_link_libraries(render PRIVATE reyes app_common)
 add_executable(bench_reyes bench_reyes.cpp)
 target_link_libraries(bench_reyes PRIVATE reyes)
 add_dependencies(bench_reyes render hairgen)
+
+# bench_shadow_rays: RayScene::transmittance against plain Embree on a hairgen scalp.
+find_package(embree 3 CONFIG REQUIRED)
+add_executable(bench_shadow_rays bench_shadow_rays.cpp)
+target_link_libraries(bench_shadow_rays PRIVATE reyes hair_generator embree)

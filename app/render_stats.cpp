@@ -48,7 +48,7 @@ std::string renderStatsJson(const reyes::RenderStats& s, const PhaseSeconds& pha
                             double wallSeconds) {
   JsonObject p("    ");
   p.add("parse", phases.parse);
-  p.add("bvh_build", phases.bvhBuild);
+  p.add("bvh_build", s.bvhBuildSeconds);
   p.add("dice", s.diceSeconds);
   p.add("shade", s.shadeSeconds);
   p.add("hide", s.hideSeconds);
@@ -66,17 +66,31 @@ std::string renderStatsJson(const reyes::RenderStats& s, const PhaseSeconds& pha
   o.add("primitives_split", static_cast<unsigned long long>(s.primitivesSplit));
   o.add("primitives_occluded", static_cast<unsigned long long>(s.primitivesOccluded));
   o.add("shading_points", static_cast<unsigned long long>(s.shading.shadingPoints));
-  o.add("light_samples", static_cast<unsigned long long>(s.shading.lightSamples));
-  o.add("bsdf_samples", static_cast<unsigned long long>(s.shading.bsdfSamples));
-  o.add("shadow_rays", static_cast<unsigned long long>(s.shading.shadowRays));
-  o.add("indirect_rays", static_cast<unsigned long long>(s.shading.indirectRays));
+  const shading::LightingStats& l = s.shading.lighting;
+  o.add("light_samples", static_cast<unsigned long long>(l.lightSamples));
+  o.add("bsdf_samples", static_cast<unsigned long long>(l.bsdfSamples));
+  o.add("shadow_rays", static_cast<unsigned long long>(l.shadowRays));
+  o.add("indirect_rays", static_cast<unsigned long long>(l.indirectRays));
   o.add("nonfinite_samples",
-        static_cast<unsigned long long>(s.shading.nonfiniteSamples + s.hider.nonFinite +
-                                        s.hider.nonFiniteSamples + s.hider.nonFinitePixels));
+        static_cast<unsigned long long>(l.nonfiniteSamples + s.shading.nonfiniteResults +
+                                        s.hider.nonFinite + s.hider.nonFiniteSamples +
+                                        s.hider.nonFinitePixels));
   o.add("samples", static_cast<unsigned long long>(s.hider.samples));
   o.add("fragments", static_cast<unsigned long long>(s.hider.fragments));
   o.add("peak_rss_bytes", static_cast<unsigned long long>(peakResidentBytes()));
   o.addRaw("phases", p.close("  "));
+
+  // The stages of grid shading (seconds summed over threads; part of "shade"). Ray queries are
+  // the shadow rays of direct lighting and the closest hits of indirect paths.
+  JsonObject g("    ");
+  g.add("prepare", s.shading.prepareSeconds);
+  g.add("sample_lights", l.sampleLightsSeconds);
+  g.add("sample_bsdf", l.sampleBsdfSeconds);
+  g.add("eval_bsdf", l.evalBsdfSeconds);
+  g.add("shadow_rays", l.shadowRaySeconds);
+  g.add("indirect_rays", l.indirectRaySeconds);
+  g.add("hit_shading", l.hitShadingSeconds);
+  o.addRaw("shading_stages", g.close("  "));
   return o.close("") + "\n";
 }
 

@@ -8,10 +8,11 @@
 namespace app {
 
 struct PhaseSeconds {
-  double parse = 0, bvhBuild = 0, write = 0;
+  double parse = 0, write = 0;
 };
 
-// The JSON object; dice/shade/hide/filter come from the render statistics (summed over threads).
+// The JSON object; bvh_build and dice/shade/hide/filter come from the render statistics (the
+// last four summed over threads).
 std::string renderStatsJson(const reyes::RenderStats& stats, const PhaseSeconds& phases,
                             double wallSeconds);
 

@@ -35,7 +35,11 @@ add_library(reyes STATIC
   subdivision.cpp
   scene_builder.cpp
   delayed_archive.cpp
+  ray_scene.cpp
   renderer.cpp
+  light_builder.cpp
+  scene_lighting.cpp
+  hit_shading.cpp
 )
 target_include_directories(reyes PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(TBB CONFIG REQUIRED)
@@ -53,6 +57,10 @@ target_link_libraries(reyes PUBLIC reyes_shading_binding)
 # image_output.cpp writes files with OpenImageIO; its header exposes none of it.
 find_package(OpenImageIO CONFIG REQUIRED)
 target_link_libraries(reyes PRIVATE OpenImageIO::OpenImageIO)
+
+# ray_scene.cpp traces shadow and indirect rays with Embree; its header exposes none of it.
+find_package(embree 3 CONFIG REQUIRED)
+target_link_libraries(reyes PRIVATE embree)
 
 # subdivision.cpp evaluates limit surfaces with OpenSubdiv; its header exposes none of it.
 find_package(OpenSubdiv 3.5 MODULE REQUIRED)

@@ -6,6 +6,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "reyes/ray_scene.h"
+
 namespace reyes {
 namespace {
 
@@ -638,6 +640,41 @@ CurveSample CurvesData::sample(size_t curveIndex, float v, Color defaultCs, Colo
   return s;
 }
 
+template <typename T>
+bezier::Cubic<T> CurvesData::controls(const Primvar<T>& primvar, size_t curveIndex,
+                                      uint32_t segment) const {
+  const Curve& c = curves_[curveIndex];
+  switch (primvar.storage) {
+    case PrimvarClass::Uniform:
+      return {primvar.values[curveIndex], primvar.values[curveIndex], primvar.values[curveIndex],
+              primvar.values[curveIndex]};
+    case PrimvarClass::Varying: {
+      // A linear interpolation as a cubic: control points at thirds of the way.
+      const T& a = primvar.values[c.firstVarying + segment];
+      const T& b = primvar.values[c.firstVarying + segment + 1];
+      return {a, bezier::lerp(1 / 3.f, a, b), bezier::lerp(2 / 3.f, a, b), b};
+    }
+    case PrimvarClass::Vertex: {
+      const T* b = primvar.values.data() + c.firstControl + segment * controlStride_;
+      return {b[0], b[1], b[2], b[3]};
+    }
+    default:
+      return {primvar.values[0], primvar.values[0], primvar.values[0], primvar.values[0]};
+  }
+}
+
+Color CurvesData::opacity(size_t curveIndex, SegmentPoint at, Color defaultOs) const {
+  return Os_ ? value(*Os_, curveIndex, at) : defaultOs;
+}
+
+bezier::Cubic<float> CurvesData::segmentWidth(size_t curveIndex, uint32_t segmentIndex) const {
+  return controls(width_, curveIndex, segmentIndex);
+}
+
+bezier::Cubic<Vec3> CurvesData::segmentNormal(size_t curveIndex, uint32_t segmentIndex) const {
+  return N_ ? controls(*N_, curveIndex, segmentIndex) : bezier::Cubic<Vec3>{};
+}
+
 Vec3 CurvesData::position(size_t curveIndex, float v) const {
   const SegmentPoint at = locate(curveIndex, v);
   return bezier::evaluate(segment(curveIndex, at.segment), at.t);
@@ -740,6 +777,7 @@ std::unique_ptr<ShadingGrid> CurvesPrimitive::dice(const DiceContext& ctx) const
   grid->attributes = attributes();
   // A piece is diced at most once and never split after, so it can pass its key on as is.
   grid->key = key();
+  grid->source = data_.get();
   grid->resize(static_cast<size_t>(n) + 1);
   const Attributes& attrs = *attributes();
   const uint32_t curve = data_->curveAt(first_);
@@ -759,6 +797,10 @@ std::unique_ptr<ShadingGrid> CurvesPrimitive::dice(const DiceContext& ctx) const
     grid->strandId[k] = strandId;
   }
   return grid;
+}
+
+void CurvesPrimitive::addToRayScene(RaySceneBuilder& builder) const {
+  builder.addCurves(data_, attributes());
 }
 
 std::unique_ptr<Primitive> makeCurves(std::shared_ptr<const CurvesData> data,

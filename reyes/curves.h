@@ -108,6 +108,12 @@ class CurvesData {
   // Every value at v; Cs and Os fall back to the given colours when the request had none.
   CurveSample sample(size_t curveIndex, float v, Color defaultCs, Color defaultOs) const;
   Vec3 position(size_t curveIndex, float v) const;
+  // Os alone, for the ray tracer's many semi-transparent hits: cheaper than sample().
+  Color opacity(size_t curveIndex, SegmentPoint at, Color defaultOs) const;
+  // The Bezier control values of one segment's width (before clamping at 0) and, when
+  // hasNormals(), of its N: with segment(), a ray tracer's copy of the ribbon.
+  bezier::Cubic<float> segmentWidth(size_t curveIndex, uint32_t segmentIndex) const;
+  bezier::Cubic<Vec3> segmentNormal(size_t curveIndex, uint32_t segmentIndex) const;
 
  private:
   class Builder;
@@ -124,6 +130,8 @@ class CurvesData {
 
   template <typename T>
   T value(const Primvar<T>& primvar, size_t curveIndex, SegmentPoint at) const;
+  template <typename T>
+  bezier::Cubic<T> controls(const Primvar<T>& primvar, size_t curveIndex, uint32_t segment) const;
   Vec3 tangent(const Curve& curve, const bezier::Cubic<Vec3>& b, Vec3 derivative, float t) const;
 
   int controlStride_ = 3;  // 3 when segments share end points, 4 when they may not
@@ -150,12 +158,15 @@ class CurvesPrimitive final : public Primitive {
   void split(std::vector<std::unique_ptr<Primitive>>& out) const override;
   // Dices a single curve (diceable() implies one); returns null for a range of curves.
   std::unique_ptr<ShadingGrid> dice(const DiceContext& ctx) const override;
+  // Adds the whole request, whatever piece this is: the ray scene is built from root primitives.
+  void addToRayScene(RaySceneBuilder& builder) const override;
 
   // Micropolygons a grid of this piece gets: ceil(raster length of its control polygon /
   // sqrt(shading rate)), at least 1. Null for several curves, or when part of the piece is on
   // or behind the eye plane of a perspective camera.
   std::optional<int> diceCount(const Camera& camera) const;
 
+  const std::shared_ptr<const CurvesData>& data() const { return data_; }
   uint32_t firstCurve() const { return first_; }
   uint32_t lastCurve() const { return last_; }
   float v0() const { return v0_; }

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "reyes/ray_scene.h"
 #include "reyes/rib/parser.h"
 #include "reyes/scene_builder.h"
 
@@ -31,6 +32,26 @@ DelayedArchivePrimitive::DelayedArchivePrimitive(std::string path, const rib::Bo
           transformBound(bound, context_.objectToWorld * context_.frozen->camera.worldToCamera)) {}
 
 void DelayedArchivePrimitive::split(std::vector<std::unique_ptr<Primitive>>& out) const {
+  {
+    std::lock_guard lock(mutex_);
+    if (readAhead_) {
+      for (std::unique_ptr<Primitive>& primitive : *readAhead_)
+        out.push_back(std::move(primitive));
+      readAhead_.reset();
+      return;
+    }
+  }
+  read(out);
+}
+
+void DelayedArchivePrimitive::addToRayScene(RaySceneBuilder& builder) const {
+  std::lock_guard lock(mutex_);
+  if (!readAhead_) read(readAhead_.emplace());
+  for (const std::unique_ptr<Primitive>& primitive : *readAhead_)
+    primitive->addToRayScene(builder);
+}
+
+void DelayedArchivePrimitive::read(std::vector<std::unique_ptr<Primitive>>& out) const {
   // A scene of its own: the archive's requests may not add lights or change options, so only
   // its primitives are kept.
   Scene scene;

@@ -1,8 +1,11 @@
 // Procedural "DelayedReadArchive": a primitive that stands for a RIB archive by its bound alone
-// and reads the archive only when a bucket first needs more than that bound, as in RenderMan.
+// and reads the archive only when a bucket first needs more than that bound, as in RenderMan;
+// or before rendering, when the ray-traced scene needs all of the geometry.
 #pragma once
 
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,15 +32,24 @@ class DelayedArchivePrimitive final : public Primitive {
   // primitives it makes (perhaps none). Safe to call from render threads.
   void split(std::vector<std::unique_ptr<Primitive>>& out) const override;
   std::unique_ptr<ShadingGrid> dice(const DiceContext&) const override { return nullptr; }
+  // Ray tracing needs the geometry before rendering: reads the archive now and keeps what it
+  // made for split(), so that the archive is read (and its problems reported) once, and its
+  // grids come from the very geometry the ray scene holds (ShadingGrid::source).
+  void addToRayScene(RaySceneBuilder& builder) const override;
 
   const std::string& path() const { return path_; }
 
  private:
+  void read(std::vector<std::unique_ptr<Primitive>>& out) const;
+
   std::string path_;
   rib::SourceLocation location_;
   ArchiveContext context_;
   rib::Diagnostics& diag_;
   Bound3 bound_;
+  mutable std::mutex mutex_;
+  // What addToRayScene read, until split() takes it.
+  mutable std::optional<std::vector<std::unique_ptr<Primitive>>> readAhead_;
 };
 
 }  // namespace reyes

@@ -32,6 +32,9 @@ struct ShadingGrid {
   int nu = 0, nv = 0;
   std::shared_ptr<const Attributes> attributes;
   uint64_t key = 0;  // deterministic identity (seeds, tie-breaking in depth sorting)
+  // The geometry the grid was diced from (its CurvesData or ParametricSurface), which
+  // RayScene::object() maps to the ray-traced object, so that rays from the grid can name it.
+  const void* source = nullptr;
 
   // Inputs, one per shading point, in camera space.
   std::vector<Vec3> P;

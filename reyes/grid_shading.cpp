@@ -1,20 +1,21 @@
 #include "reyes/grid_shading.h"
 
-#include <algorithm>
+#include <chrono>
 #include <vector>
 
-#include "hair/hair_bsdf.h"
-#include "shading/frame.h"
+#include "hair/hair_fibre_bsdf.h"
+#include "reyes/hit_shading.h"
+#include "shading/lambertian.h"
+#include "shading/path_tracing.h"
 
 namespace reyes {
 namespace {
 
-using shading::Frame;
+using Clock = std::chrono::steady_clock;
+using shading::ShadingPoint;
 
-constexpr float kHeadlightIrradiance = shading::kPi;
-
-void shadeConstant(ShadingGrid& g) {
-  for (size_t i = 0; i < g.pointCount(); ++i) g.Ci[i] = g.Cs[i];
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 // The normal a matte shader sees: the surface normal, or for a curve the ribbon's.
@@ -23,14 +24,6 @@ Vec3 matteNormal(const ShadingGrid& g, size_t i) {
   const Vec3 n = cross(g.side[i], g.T[i]);
   const float len = length(n);
   return len > 0 ? n / len : Vec3{0, 0, -1};
-}
-
-void shadeMatte(ShadingGrid& g, const Camera& camera, float kd) {
-  for (size_t i = 0; i < g.pointCount(); ++i) {
-    // Two-sided: the headlight is at the eye, so |N.V| is the cosine on the visible side.
-    const float cosTheta = std::abs(dot(matteNormal(g, i), camera.toViewer(g.P[i])));
-    g.Ci[i] = g.Cs[i] * (kd * shading::kInvPi * kHeadlightIrradiance * cosTheta);
-  }
 }
 
 // The fibre direction: a curve's tangent, or on a surface the direction of increasing u (hair
@@ -43,35 +36,103 @@ Vec3 fibreTangent(const ShadingGrid& g, size_t i) {
   return len > 0 ? d / len : Vec3{1, 0, 0};
 }
 
-void shadeHair(ShadingGrid& g, const Camera& camera, const hair::HairBsdf& bsdf) {
-  for (size_t i = 0; i < g.pointCount(); ++i) {
-    const Vec3 toViewer = camera.toViewer(g.P[i]);
-    const Frame frame = Frame::forFibre(fibreTangent(g, i), toViewer);
-    const Vec3 wo = frame.toLocal(toViewer);
-    const uint32_t strand = g.kind == GridKind::CurveStrip ? g.strandId[i] : 0;
-    const hair::HairPoint point = bsdf.prepare(wo, g.Cs[i], strand);
-    const float cosThetaI = point.cosThetaO;  // the headlight sits at the eye: wi = wo
-    g.Ci[i] = bsdf.f(point, wo) * (kHeadlightIrradiance * cosThetaI);
+// The BSDFs of a grid's points, made once per point and shared by all of its samples.
+class GridBsdfs {
+ public:
+  GridBsdfs(const ShadingGrid& g, const Camera& camera, const SurfaceShader& shader,
+            shading::BsdfSampling sampling) {
+    const size_t n = g.pointCount();
+    if (shader.kind == SurfaceShader::Kind::Hair) {
+      hair_.reserve(n);
+      for (size_t i = 0; i < n; ++i) {
+        const uint32_t strand = g.kind == GridKind::CurveStrip ? g.strandId[i] : 0;
+        hair_.emplace_back(*shader.hair, fibreTangent(g, i), camera.toViewer(g.P[i]), g.Cs[i],
+                           strand);
+      }
+    } else if (shader.kind == SurfaceShader::Kind::Matte) {
+      matte_.reserve(n);
+      for (size_t i = 0; i < n; ++i)
+        matte_.emplace_back(matteNormal(g, i), camera.toViewer(g.P[i]), g.Cs[i] * shader.Kd,
+                            sampling);
+    }
   }
+
+  const shading::Bsdf* at(size_t i) const {
+    if (!hair_.empty()) return &hair_[i];
+    if (!matte_.empty()) return &matte_[i];
+    return nullptr;
+  }
+
+ private:
+  std::vector<hair::HairFibreBsdf> hair_;
+  std::vector<shading::LambertianBsdf> matte_;
+};
+
+std::vector<ShadingPoint> shadingPoints(const ShadingGrid& g, const Camera& camera,
+                                        const SceneLighting& lighting, const GridBsdfs& bsdfs) {
+  const uint32_t object = lighting.rays().object(g);
+  const shading::LightSet& lights = lighting.lights(*g.attributes);
+  const uint64_t gridSeed = shading::mixBits(g.key ^ shading::mixBits(lighting.seed));
+  std::vector<ShadingPoint> points(g.pointCount());
+  for (size_t i = 0; i < points.size(); ++i) {
+    ShadingPoint& p = points[i];
+    p.P = g.P[i];
+    p.wo = camera.toViewer(g.P[i]);
+    if (g.kind == GridKind::CurveStrip) {
+      p.tangent = g.T[i];
+      p.width = g.width[i];
+      p.geometry = {object, g.strandId[i]};
+    } else {
+      p.Ng = g.N[i];
+      p.selfDistance = lighting.rays().selfDistance(object);
+      p.geometry = {object, shading::kAnyElement};
+    }
+    p.bsdf = bsdfs.at(i);
+    p.lights = &lights;
+    p.sampleSeed = shading::mixBits(gridSeed + i);
+  }
+  return points;
+}
+
+void shadeLit(ShadingGrid& g, const Camera& camera, const SceneLighting& lighting,
+              ShadingStats& stats) {
+  const SurfaceShader& shader = *g.attributes->surface;
+  auto start = Clock::now();
+  const GridBsdfs bsdfs(g, camera, shader, lighting.bsdfSampling);
+  const std::vector<ShadingPoint> points = shadingPoints(g, camera, lighting, bsdfs);
+  stats.prepareSeconds += secondsSince(start);
+
+  shading::addDirectLighting(points, lighting.rays(), lighting.direct, g.Ci, stats.lighting);
+  if (lighting.indirect.maxDepth > 1) {
+    HitShading hits(lighting);
+    shading::addIndirectLighting(points, lighting.rays(), hits, lighting.indirect, g.Ci,
+                                 stats.lighting);
+  }
+}
+
+void addEmission(ShadingGrid& g, const Camera& camera, const SceneLighting& lighting) {
+  if (g.attributes->areaLight.empty() || g.kind != GridKind::Surface) return;
+  for (size_t i = 0; i < g.pointCount(); ++i)
+    g.Ci[i] += lighting.emitted(*g.attributes, g.N[i], camera.toViewer(g.P[i]));
 }
 
 }  // namespace
 
-void shadeGrid(ShadingGrid& g, const Camera& camera, ShadingStats& stats) {
+void shadeGrid(ShadingGrid& g, const Camera& camera, const SceneLighting& lighting,
+               ShadingStats& stats) {
   const size_t n = g.pointCount();
   g.Ci.assign(n, {});
   g.Oi = g.Os;
-  const SurfaceShader& shader = *g.attributes->surface;
-  switch (shader.kind) {
-    case SurfaceShader::Kind::Constant: shadeConstant(g); break;
-    case SurfaceShader::Kind::Matte: shadeMatte(g, camera, shader.Kd); break;
-    case SurfaceShader::Kind::Hair: shadeHair(g, camera, *shader.hair); break;
-  }
+  if (g.attributes->surface->kind == SurfaceShader::Kind::Constant)
+    g.Ci = g.Cs;
+  else
+    shadeLit(g, camera, lighting, stats);
+  addEmission(g, camera, lighting);
   for (size_t i = 0; i < n; ++i) {
     if (!g.Ci[i].isFinite() || !g.Oi[i].isFinite()) {
       g.Ci[i] = {};
       g.Oi[i] = {};
-      ++stats.nonfiniteSamples;
+      ++stats.nonfiniteResults;
     }
     g.Ci[i] = g.Ci[i] * g.Oi[i];
   }

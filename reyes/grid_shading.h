@@ -1,36 +1,36 @@
-// Shades a whole grid at once: material constants once per grid, the fibre frame and the hair
-// point constants once per shading point, then the per-sample work.
-//
-// Until scene lights exist every grid is lit by one built-in headlight: a distant light at the
-// eye whose irradiance on a surface facing it is pi, so that a matte surface facing the camera
-// shows Kd * Cs and a hair shows pi * S(wo, wo) * cos(theta_o).
+// Shades a whole grid at once, in stages: the material constants were made once per material
+// (HairBsdf); the fibre frame and the hair point constants are made once per shading point;
+// then direct lighting draws all light and BSDF samples of the grid, traces all of its shadow
+// rays in one batch and adds up, and indirect lighting advances all of the grid's paths a
+// bounce at a time.
 #pragma once
 
 #include <cstdint>
 
 #include "reyes/camera.h"
 #include "reyes/grid.h"
+#include "reyes/scene_lighting.h"
+#include "shading/direct_lighting.h"
 
 namespace reyes {
 
 struct ShadingStats {
   uint64_t shadingPoints = 0;
-  uint64_t lightSamples = 0, bsdfSamples = 0;
-  uint64_t shadowRays = 0, indirectRays = 0;
-  uint64_t nonfiniteSamples = 0;  // shading results that were not finite and were dropped
+  uint64_t nonfiniteResults = 0;  // shaded colours that were not finite and were dropped
+  double prepareSeconds = 0;      // per-point BSDF constants
+  shading::LightingStats lighting;
 
   ShadingStats& operator+=(const ShadingStats& o) {
     shadingPoints += o.shadingPoints;
-    lightSamples += o.lightSamples;
-    bsdfSamples += o.bsdfSamples;
-    shadowRays += o.shadowRays;
-    indirectRays += o.indirectRays;
-    nonfiniteSamples += o.nonfiniteSamples;
+    nonfiniteResults += o.nonfiniteResults;
+    prepareSeconds += o.prepareSeconds;
+    lighting += o.lighting;
     return *this;
   }
 };
 
 // Fills grid.Ci (premultiplied by opacity) and grid.Oi from the grid's surface shader.
-void shadeGrid(ShadingGrid& grid, const Camera& camera, ShadingStats& stats);
+void shadeGrid(ShadingGrid& grid, const Camera& camera, const SceneLighting& lighting,
+               ShadingStats& stats);
 
 }  // namespace reyes

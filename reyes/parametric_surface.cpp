@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "reyes/ray_scene.h"
+
 namespace reyes {
 namespace {
 
@@ -148,7 +150,9 @@ std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
   grid->nv = nv;
   grid->attributes = attributes();
   grid->key = key();
+  grid->source = surface_.get();
   grid->resize(static_cast<size_t>(nu + 1) * (nv + 1));
+  const Attributes& attrs = *attributes();
   const ParamRange r = overlappingRange();
   for (int j = 0; j <= nv; ++j) {
     const float v = lerp(static_cast<float>(j) / nv, r.v0, r.v1);
@@ -157,7 +161,7 @@ std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
       const SurfacePoint s = surface_->evaluate(patch_, u, v);
       const size_t k = static_cast<size_t>(j) * (nu + 1) + i;
       grid->P[k] = s.P;
-      grid->N[k] = frontNormal(s, u, v);
+      grid->N[k] = frontNormal(*surface_, patch_, range_, s, u, v, attrs.reverseOrientation);
       grid->Cs[k] = s.Cs;
       grid->Os[k] = s.Os;
     }
@@ -165,20 +169,25 @@ std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
   return grid;
 }
 
-Vec3 SurfacePatch::frontNormal(const SurfacePoint& s, float u, float v) const {
+void SurfacePatch::addToRayScene(RaySceneBuilder& builder) const {
+  builder.addPatch(surface_, patch_, range_, attributes());
+}
+
+Vec3 frontNormal(const ParametricSurface& surface, int patch, const ParamRange& range,
+                 const SurfacePoint& s, float u, float v, bool reverseOrientation) {
   Vec3 ng = cross(s.dPdu, s.dPdv);
   if (degenerate(ng, s.dPdu, s.dPdv)) {
     // At a pole or a collapsed edge the normal is the limit of those nearby: take it a little
     // way toward the middle of the range.
-    const float un = lerp(kNormalNudge, u, 0.5f * (range_.u0 + range_.u1));
-    const float vn = lerp(kNormalNudge, v, 0.5f * (range_.v0 + range_.v1));
-    const SurfacePoint nearby = surface_->evaluate(patch_, un, vn);
+    const float un = lerp(kNormalNudge, u, 0.5f * (range.u0 + range.u1));
+    const float vn = lerp(kNormalNudge, v, 0.5f * (range.v0 + range.v1));
+    const SurfacePoint nearby = surface.evaluate(patch, un, vn);
     ng = cross(nearby.dPdu, nearby.dPdv);
     // A surface of zero area: any unit vector will do.
     if (degenerate(ng, nearby.dPdu, nearby.dPdv)) ng = {0, 0, -1};
   }
   ng = normalize(ng);
-  if (attributes()->reverseOrientation) ng = -ng;
+  if (reverseOrientation) ng = -ng;
   const float nLength = length(s.N);
   if (!(nLength > 0) || !std::isfinite(nLength)) return ng;
   // A shading normal from the user still points to the geometric front side.

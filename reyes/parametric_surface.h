@@ -78,6 +78,7 @@ class SurfacePatch final : public Primitive {
   // Halves the range across its longer side in camera space.
   void split(std::vector<std::unique_ptr<Primitive>>& out) const override;
   std::unique_ptr<ShadingGrid> dice(const DiceContext& ctx) const override;
+  void addToRayScene(RaySceneBuilder& builder) const override;
 
   // The grid resolution at the attributes' shading rate: along each parametric direction,
   // ceil(longest raster length of a sampled iso-line / sqrt(shadingRate)), at least 1. Null
@@ -88,14 +89,18 @@ class SurfacePatch final : public Primitive {
   const ParamRange& range() const { return range_; }
 
  private:
-  // The unit normal on the front side at (u, v), given the evaluation there.
-  Vec3 frontNormal(const SurfacePoint& s, float u, float v) const;
-
   std::shared_ptr<const ParametricSurface> surface_;
   int patch_;
   ParamRange range_;
   Bound3 bound_;
 };
+
+// The unit normal on the front side at (u, v) of a patch, given the evaluation `s` there: the
+// shading normal s.N turned to the front when there is one, else dPdu x dPdv, reversed by
+// Attributes::reverseOrientation. Where that vanishes (a pole) it is taken a little way toward
+// the middle of `range`, the piece being diced.
+Vec3 frontNormal(const ParametricSurface& surface, int patch, const ParamRange& range,
+                 const SurfacePoint& s, float u, float v, bool reverseOrientation);
 
 // One SurfacePatch over the whole unit square per patch of `surface`. A single patch gets `key`;
 // several get Primitive::childKey(key, index).

@@ -15,6 +15,8 @@
 
 namespace reyes {
 
+class RaySceneBuilder;
+
 struct DiceContext {
   const Camera& camera;
   int gridSize = 256;  // Option "limits" "gridsize": most micropolygons in one grid
@@ -38,6 +40,8 @@ class Primitive {
   virtual void split(std::vector<std::unique_ptr<Primitive>>& out) const = 0;
   // A grid whose micropolygons are about shadingRate pixels in area.
   virtual std::unique_ptr<ShadingGrid> dice(const DiceContext& ctx) const = 0;
+  // Hands the geometry this primitive stands for to the ray-traced scene (reyes/ray_scene.h).
+  virtual void addToRayScene(RaySceneBuilder& builder) const = 0;
 
   const std::shared_ptr<const Attributes>& attributes() const { return attributes_; }
   uint64_t key() const { return key_; }

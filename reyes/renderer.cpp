@@ -1,13 +1,15 @@
 #include "reyes/renderer.h"
 
+#include <pmmintrin.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <xmmintrin.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <queue>
 #include <thread>
@@ -58,7 +60,8 @@ class BucketSchedule {
  public:
   BucketSchedule(int nbx, int nby) : nbx_(nbx), nby_(nby), waiting_(nbx * nby) {
     for (int by = 0; by < nby; ++by)
-      for (int bx = 0; bx < nbx; ++bx) waiting_[by * nbx + bx] = (bx > 0) + (by > 0);
+      for (int bx = 0; bx < nbx; ++bx)
+        waiting_[by * nbx + bx] = (bx > 0) + (by > 0);
     if (nbx * nby > 0) ready_.push(0);
   }
 
@@ -100,7 +103,8 @@ struct WorkerStats {
 
 class BucketRenderer {
  public:
-  BucketRenderer(Scene& scene, RenderStats& stats) : scene_(scene), stats_(stats) {
+  BucketRenderer(Scene& scene, const SceneLighting& lighting, RenderStats& stats)
+      : scene_(scene), lighting_(lighting), stats_(stats) {
     const Camera::PixelWindow crop = scene.camera.cropPixels();
     crop_ = crop;
     bucketW_ = std::max(1, scene.options.bucketSizeX);
@@ -133,6 +137,9 @@ class BucketRenderer {
     std::mutex statsMutex;
     // One worker loop per thread; each takes the first ready bucket in scanline order.
     tbb::parallel_for(0, std::max(1, stats_.threads), [&](int) {
+      // Denormals are not worth their cost in shading, and Embree asks for this mode.
+      _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+      _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
       WorkerStats local;
       for (int index; (index = schedule.next()) >= 0;) {
         renderBucket(index % nbx_, index / nbx_, image, local);
@@ -160,9 +167,9 @@ class BucketRenderer {
       return node;  // empty rectangle: never visited
     const bool perspective = camera.projection == ProjectionType::Perspective;
     node->crossesEyePlane = perspective && b.lo.z < camera.nearClip;
-    node->buckets = node->crossesEyePlane ? within
-                                          : bucketsOverlapping(camera.rasterBound(b)).intersect(
-                                                within);
+    node->buckets = node->crossesEyePlane
+                        ? within
+                        : bucketsOverlapping(camera.rasterBound(b)).intersect(within);
     return node;
   }
 
@@ -181,10 +188,9 @@ class BucketRenderer {
   }
 
   void renderBucket(int bx, int by, Framebuffer& image, WorkerStats& stats) {
-    const Camera::PixelWindow pixels{crop_.x0 + bx * bucketW_,
-                                     std::min(crop_.x1, crop_.x0 + (bx + 1) * bucketW_),
-                                     crop_.y0 + by * bucketH_,
-                                     std::min(crop_.y1, crop_.y0 + (by + 1) * bucketH_)};
+    const Camera::PixelWindow pixels{
+        crop_.x0 + bx * bucketW_, std::min(crop_.x1, crop_.x0 + (bx + 1) * bucketW_),
+        crop_.y0 + by * bucketH_, std::min(crop_.y1, crop_.y0 + (by + 1) * bucketH_)};
     BucketHider hider(scene_.camera, hiderOptions_, filter_, pixels);
 
     // Front to back by nearest depth; the key breaks ties so the order never depends on timing.
@@ -207,7 +213,8 @@ class BucketRenderer {
     }
     // Children were visited after their parents: release them first, since releasing a parent
     // frees its children.
-    for (auto it = lastVisits.rbegin(); it != lastVisits.rend(); ++it) release(**it);
+    for (auto it = lastVisits.rbegin(); it != lastVisits.rend(); ++it)
+      release(**it);
     const auto start = Clock::now();
     hider.resolve(image);
     stats.render.filterSeconds += secondsSince(start);
@@ -253,7 +260,7 @@ class BucketRenderer {
       stats.diceSeconds += secondsSince(start);
       if (!grid || grid->pointCount() == 0) return;
       const auto shadeStart = Clock::now();
-      shadeGrid(*grid, scene_.camera, stats.shading);
+      shadeGrid(*grid, scene_.camera, lighting_, stats.shading);
       projectToRaster(scene_.camera, *grid, grid->raster);  // once, for every bucket
       stats.shadeSeconds += secondsSince(shadeStart);
       ++stats.grids;
@@ -295,6 +302,7 @@ class BucketRenderer {
   }
 
   Scene& scene_;
+  const SceneLighting& lighting_;
   RenderStats& stats_;
   Camera::PixelWindow crop_{};
   int bucketW_ = 16, bucketH_ = 16, nbx_ = 0, nby_ = 0;
@@ -312,7 +320,10 @@ Framebuffer render(Scene& scene, RenderStats& stats, const ProgressCallback& pro
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   stats.threads = threads;
   scene.camera.update();
-  BucketRenderer renderer(scene, stats);
+  const auto start = Clock::now();
+  const SceneLighting lighting(scene);
+  stats.bvhBuildSeconds = secondsSince(start);
+  BucketRenderer renderer(scene, lighting, stats);
   return renderer.run(progress);
 }
 

@@ -23,6 +23,7 @@ struct RenderStats {
   uint64_t eyeSplitLimitCulled = 0;
   ShadingStats shading;
   HiderStats hider;
+  double bvhBuildSeconds = 0;  // the ray-traced scene and the lights, before the buckets
   // Seconds summed over the threads that did the work.
   double diceSeconds = 0, shadeSeconds = 0, hideSeconds = 0, filterSeconds = 0;
 };

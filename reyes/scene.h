@@ -10,12 +10,20 @@
 #include "reyes/render_options.h"
 #include "reyes/rib/param_list.h"
 #include "reyes/rib/source_location.h"
+#include "shading/color.h"
+#include "shading/lights.h"
 #include "shading/transform.h"
 
 namespace reyes {
 
-// A LightSource or AreaLightSource request, recorded as written for the lighting code to turn
-// into a light: the parameters are not interpreted here.
+// What an AreaLightSource "arealight" asks of its shapes: radiance intensity * lightcolor, and
+// whether both sides emit.
+struct AreaLightParams {
+  shading::Color radiance{1, 1, 1};
+  bool twoSided = false;
+};
+// A LightSource or AreaLightSource request as written, and what the scene builder made of it
+// when it read the request (reporting problems at its position).
 struct LightDeclaration {
   std::string name;    // the light shader: "distantlight", "pointlight", "envlight", "arealight"
   std::string handle;  // integer handles arrive as their decimal text
@@ -25,6 +33,8 @@ struct LightDeclaration {
   // lightToWorld * Camera::worldToCamera: geometry is in camera space, and lights with it.
   shading::Matrix4 lightToCamera;
   rib::SourceLocation location;
+  std::shared_ptr<const shading::Light> light;  // LightSource; null if it gives no light
+  AreaLightParams areaLight;                    // AreaLightSource: what its shapes emit
 };
 
 struct Scene {

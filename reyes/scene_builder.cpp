@@ -12,6 +12,7 @@
 #include "hair/hair_bsdf.h"
 #include "reyes/curves.h"
 #include "reyes/delayed_archive.h"
+#include "reyes/light_builder.h"
 #include "reyes/pixel_filter.h"
 #include "reyes/polygons.h"
 #include "reyes/quadrics.h"
@@ -770,6 +771,10 @@ void SceneBuilder::declareLight(std::string name, std::string handle, ParamList 
     diag_.warning(loc, request + ": unknown light " + quote(name) + " gives no light");
   LightDeclaration light{std::move(name),  handle,           area, std::move(params),
                          state_.transform, objectToCamera(), loc};
+  if (area)
+    light.areaLight = areaLightParams(light, diag_);
+  else
+    light.light = makeLight(light, diag_);
   const auto same = std::find_if(scene_.lights.begin(), scene_.lights.end(),
                                  [&](const LightDeclaration& l) { return l.handle == handle; });
   if (same != scene_.lights.end()) {

@@ -14,6 +14,23 @@ inline Vec3 sampleUniformSphere(Vec2 u) {
 }
 inline constexpr float kUniformSpherePdf = 1.0f / (4.0f * kPi);
 
+// Cosine-weighted direction about +x (Malley's method on a concentric disc); density
+// cos(theta) / pi.
+inline Vec3 sampleCosineHemisphereX(Vec2 u) {
+  const float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
+  if (a == 0 && b == 0) return {1, 0, 0};
+  float r, phi;
+  if (std::abs(a) > std::abs(b)) {
+    r = a;
+    phi = (kPi / 4) * (b / a);
+  } else {
+    r = b;
+    phi = kPi / 2 - (kPi / 4) * (a / b);
+  }
+  const float y = r * std::cos(phi), z = r * std::sin(phi);
+  return {safeSqrt(1.0f - y * y - z * z), y, z};
+}
+
 // Power heuristic (beta = 2) weight of a sample drawn with density pdfA, when pdfB is the
 // density of the other strategy with equal sample counts.
 inline float powerHeuristic(float pdfA, float pdfB) {

@@ -61,7 +61,8 @@ TEST_CASE("degenerate strands render without non-finite pixels", "[render][degen
     REQUIRE(r.errors == 0);
     REQUIRE(r.image.width() == 64);
     checkImage(r.image);
-    CHECK(r.stats.shading.nonfiniteSamples == 0);
+    CHECK(r.stats.shading.nonfiniteResults == 0);
+    CHECK(r.stats.shading.lighting.nonfiniteSamples == 0);
     CHECK(r.stats.hider.nonFinite + r.stats.hider.nonFiniteSamples + r.stats.hider.nonFinitePixels ==
           0);
     // Each bad strand reported exactly once, at its request.
@@ -156,7 +157,8 @@ TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
   INFO(r.messages);
   REQUIRE(r.loaded);
   checkImage(r.image);
-  CHECK(r.stats.shading.nonfiniteSamples == 0);
+  CHECK(r.stats.shading.nonfiniteResults == 0);
+  CHECK(r.stats.shading.lighting.nonfiniteSamples == 0);
 }
 
 // Regression: Curves with Surface "matte" -- or with no Surface at all, i.e. the default

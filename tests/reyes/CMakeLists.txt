@@ -17,3 +17,7 @@ add_catch_tests(test_scene_builder test_scene_builder.cpp)
 target_link_libraries(test_scene_builder PRIVATE reyes)
 target_compile_definitions(test_scene_builder PRIVATE
   EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/app/examples")
+
+# The Embree ray-traced scene: shadow rays through hair and surfaces, closest hits.
+add_catch_tests(test_ray_scene test_ray_scene.cpp)
+target_link_libraries(test_ray_scene PRIVATE reyes)

@@ -1,0 +1,59 @@
+// Everything the shading of a render needs beyond the grid itself: the ray-traced scene, the
+// lights each attribute state sees (Illuminate), the emission of area-light geometry and the
+// lighting options. Built once before the buckets run; read by every thread.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "reyes/ray_scene.h"
+#include "reyes/scene.h"
+#include "shading/direct_lighting.h"
+#include "shading/lights.h"
+#include "shading/path_tracing.h"
+
+namespace reyes {
+
+class SceneLighting {
+ public:
+  // Builds the ray-traced scene from the scene's primitives (before rendering takes them) and
+  // the lights from the scene's declarations.
+  explicit SceneLighting(const Scene& scene);
+
+  const RayScene& rays() const { return *rays_; }
+  // The lights that illuminate geometry with these attributes.
+  const shading::LightSet& lights(const Attributes& attributes) const;
+  // The same for a ray-traced object, without a lock (hits ask for it often).
+  const shading::LightSet& objectLights(uint32_t object) const { return *objectLights_[object]; }
+  // The radiance geometry with these attributes emits toward `w` from a point with front normal
+  // `n`: zero unless it is area-light geometry.
+  shading::Color emitted(const Attributes& attributes, Vec3 n, Vec3 w) const;
+
+  shading::DirectLightingOptions direct;
+  shading::IndirectLightingOptions indirect;
+  shading::BsdfSampling bsdfSampling = shading::BsdfSampling::Importance;
+  uint64_t seed = 0;
+
+ private:
+  struct Emitter {
+    shading::Color radiance;
+    bool twoSided = false;
+  };
+
+  std::unique_ptr<RayScene> rays_;
+  std::vector<std::shared_ptr<const shading::Light>> lights_;
+  std::map<std::string, const shading::Light*> byHandle_;  // non-area lights
+  std::map<std::string, std::vector<const shading::Light*>> areaByHandle_;
+  std::map<std::string, Emitter> emitters_;
+  std::vector<const shading::LightSet*> objectLights_;
+  float sceneRadius_ = 1;
+
+  // Light sets by the list of active handles, made when first asked for.
+  mutable std::mutex mutex_;
+  mutable std::map<std::vector<std::string>, std::unique_ptr<shading::LightSet>> lightSets_;
+};
+
+}  // namespace reyes

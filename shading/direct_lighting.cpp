@@ -1,0 +1,211 @@
+#include "shading/direct_lighting.h"
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "shading/lights.h"
+#include "shading/low_discrepancy.h"
+#include "shading/sampling.h"
+
+namespace shading {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Seeds of a point's sample patterns, one per use.
+enum class Pattern : uint64_t { LightChoice = 1, LightDirection, BsdfLobe, BsdfDirection };
+
+uint64_t patternSeed(uint64_t pointSeed, Pattern pattern) {
+  return mixBits(pointSeed ^ (static_cast<uint64_t>(pattern) * 0x9e3779b97f4a7c15ULL));
+}
+
+// Bounds the samples held at once, so that many samples per point need no more memory than a
+// few grids' worth.
+constexpr size_t kMaxSamplesPerBatch = 1 << 15;
+
+// The unoccluded contributions of a batch and the shadow rays that decide them.
+struct PendingSamples {
+  std::vector<Ray> rays;
+  std::vector<Color> contributions;
+  std::vector<uint32_t> points;
+  std::vector<Color> transmittance;
+
+  void add(uint32_t point, Color contribution, const Ray& ray, LightingStats& stats) {
+    if (!contribution.isFinite()) {
+      ++stats.nonfiniteSamples;
+      return;
+    }
+    if (contribution.isBlack()) return;
+    rays.push_back(ray);
+    contributions.push_back(contribution);
+    points.push_back(point);
+  }
+  void clear() {
+    rays.clear();
+    contributions.clear();
+    points.clear();
+  }
+};
+
+class DirectLightingBatch {
+ public:
+  DirectLightingBatch(std::span<const ShadingPoint> points, const RayQuery& rays,
+                      const DirectLightingOptions& options, LightingStats& stats)
+      : points_(points),
+        rays_(rays),
+        stats_(stats),
+        mis_(options.strategy == LightingStrategy::Mis) {
+    const int n = std::max(options.samples, 0);
+    lightSamples_ = options.strategy == LightingStrategy::Bsdf ? 0 : n;
+    bsdfSamples_ = options.strategy == LightingStrategy::Light ? 0 : n;
+    deltaLightsOnce_ = options.strategy == LightingStrategy::Bsdf;
+  }
+
+  void run(std::span<Color> radiance) {
+    const size_t perPoint = std::max<size_t>(1, lightSamples_ + bsdfSamples_);
+    const size_t chunk = std::max<size_t>(1, kMaxSamplesPerBatch / perPoint);
+    for (size_t first = 0; first < points_.size(); first += chunk) {
+      const size_t last = std::min(points_.size(), first + chunk);
+      pending_.clear();
+      auto start = Clock::now();
+      for (size_t i = first; i < last; ++i)
+        addLightSamples(i);
+      stats_.sampleLightsSeconds += secondsSince(start);
+      start = Clock::now();
+      for (size_t i = first; i < last; ++i)
+        addBsdfSamples(i);
+      stats_.sampleBsdfSeconds += secondsSince(start);
+      traceShadowRays(radiance);
+    }
+  }
+
+ private:
+  bool lit(const ShadingPoint& p) const { return p.bsdf && p.lights && !p.lights->empty(); }
+
+  // Light samples of one point, with the BSDF evaluated at all of them in one call.
+  void addLightSamples(size_t index) {
+    const ShadingPoint& p = points_[index];
+    if (!lit(p)) return;
+    samples_.clear();
+    directions_.clear();
+    const float perSample = lightSamples_ > 0 ? 1.0f / static_cast<float>(lightSamples_) : 1.0f;
+    for (int j = 0; j < lightSamples_; ++j) {
+      const auto u = static_cast<uint32_t>(j);
+      const LightSet::Sampled drawn =
+          p.lights->sample(p.P, stratified1D(u, patternSeed(p.sampleSeed, Pattern::LightChoice)),
+                           stratified2D(u, patternSeed(p.sampleSeed, Pattern::LightDirection)));
+      if (!drawn.light || !(drawn.sample.pdf > 0) || drawn.sample.Li.isBlack()) continue;
+      samples_.push_back({drawn.light, drawn.sample, perSample});
+      directions_.push_back(drawn.sample.wi);
+    }
+    if (deltaLightsOnce_) addDeltaLights(p);
+    stats_.lightSamples += lightSamples_;
+
+    const auto start = Clock::now();
+    scattering_.resize(directions_.size());
+    p.bsdf->eval(directions_, scattering_);
+    stats_.evalBsdfSeconds += secondsSince(start);
+
+    for (size_t k = 0; k < samples_.size(); ++k) {
+      const auto& [light, s, scale] = samples_[k];
+      // s.pdf includes the probability of choosing the light.
+      const float weight =
+          light->isDelta() || !mis_ ? 1.0f : powerHeuristic(s.pdf, scattering_[k].pdf);
+      const Color c = scattering_[k].value * s.Li * (weight * scale / s.pdf);
+      pending_.add(static_cast<uint32_t>(index), c,
+                   spawnRay(p, s.wi, s.distance * kShadowRayReach, light->object()), stats_);
+    }
+  }
+
+  // BSDF samples cannot reach a delta light, so with BSDF sampling alone each delta light is
+  // added by one light sample: its direction is fixed and the estimate has no variance.
+  void addDeltaLights(const ShadingPoint& p) {
+    for (const Light* light : p.lights->lights()) {
+      if (!light->isDelta()) continue;
+      const LightSample s = light->sample(p.P, {0.5f, 0.5f});
+      if (!(s.pdf > 0) || s.Li.isBlack()) continue;
+      samples_.push_back({light, s, 1.0f});
+      directions_.push_back(s.wi);
+    }
+  }
+
+  void addBsdfSamples(size_t index) {
+    const ShadingPoint& p = points_[index];
+    if (!lit(p) || bsdfSamples_ == 0) return;
+    stats_.bsdfSamples += bsdfSamples_;
+    const float perSample = 1.0f / static_cast<float>(bsdfSamples_);
+    for (int k = 0; k < bsdfSamples_; ++k) {
+      const auto u = static_cast<uint32_t>(k);
+      const ScatteringSample s =
+          p.bsdf->sample(stratified1D(u, patternSeed(p.sampleSeed, Pattern::BsdfLobe)),
+                         stratified2D(u, patternSeed(p.sampleSeed, Pattern::BsdfDirection)));
+      if (!(s.pdf > 0) || s.value.isBlack()) continue;
+      const LightSet::Emission e = p.lights->emission(p.P, s.wi);
+      if (!e.light || e.hit.Le.isBlack()) continue;
+      const float weight = mis_ ? powerHeuristic(s.pdf, e.hit.pdf) : 1.0f;
+      const Color c = s.value * e.hit.Le * (weight * perSample / s.pdf);
+      pending_.add(static_cast<uint32_t>(index), c,
+                   spawnRay(p, s.wi, e.hit.distance * kShadowRayReach, e.light->object()), stats_);
+    }
+  }
+
+  void traceShadowRays(std::span<Color> radiance) {
+    const auto start = Clock::now();
+    pending_.transmittance.resize(pending_.rays.size());
+    rays_.transmittance(pending_.rays, pending_.transmittance);
+    stats_.shadowRays += pending_.rays.size();
+    stats_.shadowRaySeconds += secondsSince(start);
+    for (size_t k = 0; k < pending_.rays.size(); ++k)
+      radiance[pending_.points[k]] += pending_.contributions[k] * pending_.transmittance[k];
+  }
+
+  // Shadow rays stop short of the sampled point on the light, which lies on its surface.
+  static constexpr float kShadowRayReach = 1.0f - 1e-4f;
+
+  struct DrawnLightSample {
+    const Light* light;
+    LightSample sample;
+    float scale;  // 1/N for one of N samples; 1 for a delta light added once
+  };
+
+  std::span<const ShadingPoint> points_;
+  const RayQuery& rays_;
+  LightingStats& stats_;
+  bool mis_;
+  int lightSamples_ = 0, bsdfSamples_ = 0;
+  bool deltaLightsOnce_ = false;
+  std::vector<DrawnLightSample> samples_;
+  std::vector<Vec3> directions_;
+  std::vector<Scattering> scattering_;
+  PendingSamples pending_;
+};
+
+}  // namespace
+
+LightingStats& LightingStats::operator+=(const LightingStats& o) {
+  lightSamples += o.lightSamples;
+  bsdfSamples += o.bsdfSamples;
+  shadowRays += o.shadowRays;
+  indirectRays += o.indirectRays;
+  nonfiniteSamples += o.nonfiniteSamples;
+  sampleLightsSeconds += o.sampleLightsSeconds;
+  sampleBsdfSeconds += o.sampleBsdfSeconds;
+  evalBsdfSeconds += o.evalBsdfSeconds;
+  shadowRaySeconds += o.shadowRaySeconds;
+  indirectRaySeconds += o.indirectRaySeconds;
+  hitShadingSeconds += o.hitShadingSeconds;
+  return *this;
+}
+
+void addDirectLighting(std::span<const ShadingPoint> points, const RayQuery& rays,
+                       const DirectLightingOptions& options, std::span<Color> radiance,
+                       LightingStats& stats) {
+  DirectLightingBatch(points, rays, options, stats).run(radiance);
+}
+
+}  // namespace shading

@@ -1,0 +1,676 @@
+#include "shading/lights.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <unordered_set>
+
+#include "shading/frame.h"
+#include "shading/sampling.h"
+
+namespace shading {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Light colours are radiometric: negative or non-finite components carry no light.
+float nonNegative(float v) {
+  return std::isfinite(v) && v > 0 ? v : 0.0f;
+}
+Color nonNegative(Color c) {
+  return {nonNegative(c.r), nonNegative(c.g), nonNegative(c.b)};
+}
+
+// A density that overflowed, or that a degenerate configuration made meaningless, counts as
+// "this direction is never drawn".
+float finiteDensity(float pdf) {
+  return std::isfinite(pdf) && pdf > 0 ? pdf : 0.0f;
+}
+
+// v / |v|, or nothing for a zero or non-finite v. Scaling first keeps huge and tiny vectors
+// from overflowing or underflowing in the squared length.
+std::optional<Vec3> unitVector(Vec3 v) {
+  const float m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
+  return normalize(v / m);
+}
+
+// u in [0, 1)^2 as the warps expect it, whatever the caller passed (NaN becomes 0).
+Vec2 clampSample(Vec2 u) {
+  const auto clamp = [](float v) { return v >= 0 ? std::min(v, 0x1.fffffep-1f) : 0.0f; };
+  return {clamp(u.x), clamp(u.y)};
+}
+
+// Shirley and Chiu's concentric map of the square onto the unit disc: uniform, and it keeps
+// strata compact.
+Vec2 sampleConcentricDisk(Vec2 u) {
+  const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+  if (a == 0 && b == 0) return {};
+  if (std::abs(a) > std::abs(b)) {
+    const float phi = (kPi / 4) * (b / a);
+    return {a * std::cos(phi), a * std::sin(phi)};
+  }
+  const float phi = kPi / 2 - (kPi / 4) * (a / b);
+  return {b * std::cos(phi), b * std::sin(phi)};
+}
+
+// ---- The orthogonal part of a transform ---------------------------------------------------
+
+using Matrix3 = std::array<std::array<double, 3>, 3>;
+
+double determinant(const Matrix3& a) {
+  return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+// The inverse transpose, by cofactors: the cofactor matrix divided by the determinant.
+Matrix3 inverseTranspose(const Matrix3& a, double det) {
+  Matrix3 c;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      c[i][j] = (a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1]) / det;
+    }
+  return c;
+}
+
+double frobenius(const Matrix3& a) {
+  double s = 0;
+  for (const auto& row : a)
+    for (double v : row)
+      s += v * v;
+  return std::sqrt(s);
+}
+
+// The orthogonal factor of the polar decomposition (the rotation, or rotation and reflection,
+// nearest to the upper 3x3 of m), by Higham's scaled Newton iteration
+// Q <- (g Q + Q^-T / g) / 2. The identity when the matrix is singular or not finite.
+Matrix3 orthogonalPart(const Matrix4& m) {
+  const Matrix3 identity{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  Matrix3 q;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      q[i][j] = m(i, j);
+  // Scaled to unit size first, so that the determinant neither overflows nor underflows.
+  const double size = frobenius(q);
+  if (!(size > 0) || !std::isfinite(size)) return identity;
+  for (auto& row : q)
+    for (double& v : row)
+      v /= size;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double det = determinant(q);
+    if (!(std::abs(det) > 1e-30)) return identity;
+    const Matrix3 inv = inverseTranspose(q, det);
+    const double g = std::sqrt(frobenius(inv) / frobenius(q));
+    double change = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const double next = 0.5 * (g * q[i][j] + inv[i][j] / g);
+        change = std::max(change, std::abs(next - q[i][j]));
+        q[i][j] = next;
+      }
+    if (change < 1e-15) break;
+  }
+  return q;
+}
+
+}  // namespace
+
+// ---- Distant and point lights ---------------------------------------------------------------
+
+DistantLight::DistantLight(Vec3 toLight, Color irradiance) {
+  const std::optional<Vec3> unit = unitVector(toLight);
+  toLight_ = unit.value_or(Vec3{0, 0, 1});
+  irradiance_ = unit ? nonNegative(irradiance) : Color();
+}
+
+LightSample DistantLight::sample(Vec3, Vec2) const {
+  return {toLight_, irradiance_, 1, kInfinity};
+}
+
+float DistantLight::power(float sceneRadius) const {
+  return kPi * sceneRadius * sceneRadius * luminance(irradiance_);
+}
+
+PointLight::PointLight(Vec3 position, Color intensity)
+    : position_(position), intensity_(isFinite(position) ? nonNegative(intensity) : Color()) {}
+
+LightSample PointLight::sample(Vec3 p, Vec2) const {
+  const Vec3 d = position_ - p;
+  const std::optional<Vec3> wi = unitVector(d);
+  if (!wi) return {};
+  const float distance = length(d);
+  const Color Li = intensity_ / (distance * distance);
+  if (!Li.isFinite()) return {};
+  return {*wi, Li, 1, distance};
+}
+
+float PointLight::power(float) const {
+  return 4 * kPi * luminance(intensity_);
+}
+
+// ---- Environment light ----------------------------------------------------------------------
+
+EnvironmentLight::EnvironmentLight(const Matrix4& lightToWorld, Color scale, LatLongImage map)
+    : scale_(nonNegative(scale)) {
+  const Matrix3 q = orthogonalPart(lightToWorld);
+  for (int i = 0; i < 3; ++i)
+    rows_[i] = {static_cast<float>(q[i][0]), static_cast<float>(q[i][1]),
+                static_cast<float>(q[i][2])};
+
+  const bool mapFits =
+      map.width > 0 && map.height > 0 &&
+      static_cast<size_t>(map.width) * static_cast<size_t>(map.height) == map.texels.size();
+  if (!mapFits) {
+    integralLuminance_ = 4 * kPi * luminance(scale_);
+    return;
+  }
+  map_ = std::move(map);
+  const size_t w = static_cast<size_t>(map_.width), h = static_cast<size_t>(map_.height);
+  rowCos_.resize(h + 1);
+  for (size_t j = 0; j <= h; ++j)
+    rowCos_[j] = std::cos(std::numbers::pi * static_cast<double>(j) / static_cast<double>(h));
+  rowCos_[h] = -1;
+
+  // Weights are luminance times the texel's solid angle (2 pi / w) (cos top - cos bottom); the
+  // constant 2 pi / w drops out of the distribution.
+  std::vector<float> weights(w * h);
+  double integral = 0;
+  for (size_t j = 0; j < h; ++j) {
+    const double rowSolidAngle = rowCos_[j] - rowCos_[j + 1];
+    for (size_t i = 0; i < w; ++i) {
+      Color& texel = map_.texels[j * w + i];
+      texel = nonNegative(texel);
+      const double weight = luminance(scale_ * texel) * rowSolidAngle;
+      weights[j * w + i] = static_cast<float>(weight);
+      integral += weight;
+    }
+  }
+  integralLuminance_ = static_cast<float>(integral * 2 * std::numbers::pi / static_cast<double>(w));
+  // A black map samples the sphere uniformly: by solid angle alone.
+  if (!(integral > 0))
+    for (size_t j = 0; j < h; ++j)
+      std::fill_n(weights.begin() + static_cast<std::ptrdiff_t>(j * w), w,
+                  static_cast<float>(rowCos_[j] - rowCos_[j + 1]));
+  distribution_ = Distribution2D(weights, map_.width, map_.height);
+}
+
+Vec3 EnvironmentLight::toLight(Vec3 w) const {
+  return {dot(w, rows_[0]), dot(w, rows_[1]), dot(w, rows_[2])};
+}
+
+Vec3 EnvironmentLight::toWorld(Vec3 w) const {
+  return rows_[0] * w.x + rows_[1] * w.y + rows_[2] * w.z;
+}
+
+EnvironmentLight::Texel EnvironmentLight::lookup(Vec3 w) const {
+  if (map_.texels.empty()) return {scale_, kUniformSpherePdf};
+  // OpenImageIO's vector_to_latlong for y-up maps, in the same float operations, so that
+  // directions on texel boundaries fall on the same side.
+  float s = std::atan2(-w.x, w.z) / (2.0f * kPi) + 0.5f;
+  float t = 0.5f - std::atan2(w.y, std::hypot(w.z, -w.x)) / kPi;
+  if (std::isnan(s)) s = 0;
+  if (std::isnan(t)) t = 0;
+  const int width = map_.width, height = map_.height;
+  // Closest-texel lookup, periodic across and clamped down, as OpenImageIO wraps lat-long maps.
+  int column = static_cast<int>(std::floor(s * static_cast<float>(width))) % width;
+  if (column < 0) column += width;
+  const int row =
+      std::clamp(static_cast<int>(std::floor(t * static_cast<float>(height))), 0, height - 1);
+  const Color value = scale_ * map_.texels[static_cast<size_t>(row) * static_cast<size_t>(width) +
+                                           static_cast<size_t>(column)];
+  // The texel's probability is uniform over its solid angle, (2 pi / w) (cos top - cos bottom),
+  // which is 2 pi h (cos top - cos bottom) per unit area of [0, 1)^2.
+  const Vec2 centre{(static_cast<float>(column) + 0.5f) / static_cast<float>(width),
+                    (static_cast<float>(row) + 0.5f) / static_cast<float>(height)};
+  const double rowSolidAngle =
+      rowCos_[static_cast<size_t>(row)] - rowCos_[static_cast<size_t>(row) + 1];
+  const float pdf = static_cast<float>(distribution_.density(centre) /
+                                       (2 * std::numbers::pi * height * rowSolidAngle));
+  return {value, finiteDensity(pdf)};
+}
+
+LightSample EnvironmentLight::sample(Vec3, Vec2 u) const {
+  u = clampSample(u);
+  Vec3 w;
+  if (map_.texels.empty()) {
+    w = sampleUniformSphere(u);
+  } else {
+    float pdfArea;
+    const Vec2 st = distribution_.sample(u, &pdfArea);
+    if (!(pdfArea > 0)) return {};
+    // Uniform in phi across the texel and in cos theta down it: uniform in its solid angle.
+    const size_t h = static_cast<size_t>(map_.height);
+    const double rowPosition = static_cast<double>(st.y) * static_cast<double>(h);
+    const size_t row = std::min(static_cast<size_t>(rowPosition), h - 1);
+    const double within = std::clamp(rowPosition - static_cast<double>(row), 0.0, 1.0);
+    const double cosTheta = rowCos_[row] + within * (rowCos_[row + 1] - rowCos_[row]);
+    const double sinTheta = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
+    const double phi = 2 * std::numbers::pi * (static_cast<double>(st.x) - 0.5);
+    w = {static_cast<float>(-sinTheta * std::sin(phi)), static_cast<float>(cosTheta),
+         static_cast<float>(sinTheta * std::cos(phi))};
+  }
+  // Radiance and density come from the direction, as hit() finds them, so the two agree even
+  // where rounding puts a direction on the other side of a texel boundary.
+  const Texel texel = lookup(w);
+  return {toWorld(w), texel.value, texel.pdf, kInfinity};
+}
+
+std::optional<LightHit> EnvironmentLight::hit(Vec3, Vec3 wi) const {
+  if (!isFinite(wi)) return std::nullopt;
+  const Texel texel = lookup(toLight(wi));
+  return LightHit{texel.value, texel.pdf, kInfinity};
+}
+
+Color EnvironmentLight::radiance(Vec3 wi) const {
+  if (!isFinite(wi)) return {};
+  return lookup(toLight(wi)).value;
+}
+
+float EnvironmentLight::power(float sceneRadius) const {
+  // pi r^2 (pi mean radiance), the mean radiance being the integral over 4 pi.
+  return kPi * sceneRadius * sceneRadius * integralLuminance_ / 4;
+}
+
+// ---- Area light ---------------------------------------------------------------------------
+
+AreaLight::AreaLight(AreaLightShape shape, Color radiance, bool twoSided, uint32_t object)
+    : shape_(std::move(shape)),
+      radiance_(nonNegative(radiance)),
+      twoSided_(twoSided),
+      object_(object) {
+  const float r = shape_.radius;
+  const bool roundShape = isFinite(shape_.center) && std::isfinite(r) && r > 0;
+  switch (shape_.kind) {
+    case AreaLightShape::Kind::Triangles:
+      buildTriangles();
+      break;
+    case AreaLightShape::Kind::Sphere:
+      if (roundShape) area_ = 4 * kPi * r * r;
+      break;
+    case AreaLightShape::Kind::Disk:
+      if (const std::optional<Vec3> n = unitVector(shape_.normal); n && roundShape) {
+        shape_.normal = *n;
+        const Frame frame = Frame::fromX(*n);
+        diskU_ = frame.y;
+        diskV_ = frame.z;
+        area_ = kPi * r * r;
+      }
+      break;
+  }
+  if (!std::isfinite(area_)) area_ = 0;
+}
+
+void AreaLight::buildTriangles() {
+  std::vector<Vec3> vertices;
+  std::vector<float> areas;
+  for (size_t i = 0; i + 3 <= shape_.triangles.size(); i += 3) {
+    const Vec3 p0 = shape_.triangles[i], p1 = shape_.triangles[i + 1], p2 = shape_.triangles[i + 2];
+    if (!isFinite(p0) || !isFinite(p1) || !isFinite(p2)) continue;
+    const Vec3 n = cross(p1 - p0, p2 - p0);
+    const float area = 0.5f * length(n);
+    const std::optional<Vec3> unit = unitVector(n);
+    if (!(area > 0) || !std::isfinite(area) || !unit) continue;
+    vertices.insert(vertices.end(), {p0, p1, p2});
+    normals_.push_back(*unit);
+    areas.push_back(area);
+  }
+  const auto count = static_cast<uint32_t>(areas.size());
+  if (count == 0) {
+    shape_.triangles.clear();
+    normals_.clear();
+    return;
+  }
+  std::vector<Vec3> centroids(count);
+  for (uint32_t i = 0; i < count; ++i)
+    centroids[i] = (vertices[3 * i] + vertices[3 * i + 1] + vertices[3 * i + 2]) / 3;
+  std::vector<uint32_t> order(count);
+  std::iota(order.begin(), order.end(), 0u);
+  bvh_.reserve(2 * static_cast<size_t>(count));
+  buildBvh(order, 0, count, centroids, vertices);
+
+  // Triangles in BVH order, so that leaves are ranges.
+  shape_.triangles.resize(3 * static_cast<size_t>(count));
+  std::vector<Vec3> normals(count);
+  std::vector<float> orderedAreas(count);
+  double total = 0;
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t i = order[k];
+    for (int v = 0; v < 3; ++v)
+      shape_.triangles[3 * k + v] = vertices[3 * i + v];
+    normals[k] = normals_[i];
+    orderedAreas[k] = areas[i];
+    total += areas[i];
+  }
+  normals_ = std::move(normals);
+  triangleAreas_ = Distribution1D(orderedAreas);
+  area_ = static_cast<float>(total);
+}
+
+uint32_t AreaLight::buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
+                             const std::vector<Vec3>& centroids,
+                             const std::vector<Vec3>& vertices) {
+  constexpr uint32_t kLeafSize = 4;
+  const auto index = static_cast<uint32_t>(bvh_.size());
+  bvh_.emplace_back();
+  Vec3 lo{kInfinity, kInfinity, kInfinity}, hi = -lo;
+  Vec3 centreLo = lo, centreHi = hi;
+  const auto grow = [](Vec3& a, Vec3& b, Vec3 p) {
+    a = {std::min(a.x, p.x), std::min(a.y, p.y), std::min(a.z, p.z)};
+    b = {std::max(b.x, p.x), std::max(b.y, p.y), std::max(b.z, p.z)};
+  };
+  for (uint32_t k = begin; k < end; ++k) {
+    for (int v = 0; v < 3; ++v)
+      grow(lo, hi, vertices[3 * order[k] + v]);
+    grow(centreLo, centreHi, centroids[order[k]]);
+  }
+  bvh_[index].lo = lo;
+  bvh_[index].hi = hi;
+  if (end - begin <= kLeafSize) {
+    bvh_[index].first = begin;
+    bvh_[index].count = end - begin;
+    return index;
+  }
+  // Median split on the axis along which the centroids spread most.
+  const Vec3 extent = centreHi - centreLo;
+  const int axis =
+      extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+  const auto coordinate = [axis](Vec3 p) { return axis == 0 ? p.x : (axis == 1 ? p.y : p.z); };
+  const uint32_t middle = begin + (end - begin) / 2;
+  std::nth_element(
+      order.begin() + begin, order.begin() + middle, order.begin() + end,
+      [&](uint32_t a, uint32_t b) { return coordinate(centroids[a]) < coordinate(centroids[b]); });
+  buildBvh(order, begin, middle, centroids, vertices);
+  const uint32_t right = buildBvh(order, middle, end, centroids, vertices);
+  bvh_[index].first = right;
+  return index;
+}
+
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec3 wi,
+                                                                     float* t) const {
+  const Vec3 inv{1 / wi.x, 1 / wi.y, 1 / wi.z};
+  float nearest = kInfinity;
+  uint32_t found = ~0u;
+  uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const BvhNode& node = bvh_[stack[--top]];
+    // Slab test; a NaN from 0 * infinity leaves the interval as it was, which is conservative.
+    float tNear = 0, tFar = nearest;
+    for (int a = 0; a < 3; ++a) {
+      const float o = a == 0 ? p.x : (a == 1 ? p.y : p.z);
+      const float d = a == 0 ? inv.x : (a == 1 ? inv.y : inv.z);
+      const float lo = a == 0 ? node.lo.x : (a == 1 ? node.lo.y : node.lo.z);
+      const float hi = a == 0 ? node.hi.x : (a == 1 ? node.hi.y : node.hi.z);
+      float t0 = (lo - o) * d, t1 = (hi - o) * d;
+      if (t0 > t1) std::swap(t0, t1);
+      tNear = t0 > tNear ? t0 : tNear;
+      tFar = t1 < tFar ? t1 : tFar;
+    }
+    if (tNear > tFar) continue;
+    if (node.count == 0) {
+      stack[top++] = node.first;
+      stack[top++] = static_cast<uint32_t>(&node - bvh_.data()) + 1;
+      continue;
+    }
+    for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+      // Moeller-Trumbore.
+      const Vec3 p0 = shape_.triangles[3 * k];
+      const Vec3 e1 = shape_.triangles[3 * k + 1] - p0, e2 = shape_.triangles[3 * k + 2] - p0;
+      const Vec3 pv = cross(wi, e2);
+      const float det = dot(e1, pv);
+      if (det == 0) continue;
+      const float invDet = 1 / det;
+      const Vec3 tv = p - p0;
+      const float b1 = dot(tv, pv) * invDet;
+      if (!(b1 >= 0 && b1 <= 1)) continue;
+      const Vec3 qv = cross(tv, e1);
+      const float b2 = dot(wi, qv) * invDet;
+      if (!(b2 >= 0 && b1 + b2 <= 1)) continue;
+      const float tHit = dot(e2, qv) * invDet;
+      if (tHit > 0 && tHit < nearest) {
+        nearest = tHit;
+        found = k;
+      }
+    }
+  }
+  if (found == ~0u) return std::nullopt;
+  *t = nearest;
+  return SurfacePoint{p + wi * nearest, normals_[found]};
+}
+
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectSphere(Vec3 p, Vec3 wi, float* t) const {
+  const float r = shape_.radius;
+  const Vec3 oc = p - shape_.center;
+  const float b = dot(oc, wi);
+  // The squared distance from the centre to the line, from the perpendicular part itself:
+  // b^2 - c cancels badly for a small sphere far away (Haines et al., Ray Tracing Gems 7).
+  const Vec3 perpendicular = oc - wi * b;
+  const float discriminant = r * r - dot(perpendicular, perpendicular);
+  if (!(discriminant >= 0)) return std::nullopt;
+  const float root = std::sqrt(discriminant);
+  const float c = dot(oc, oc) - r * r;
+  float tHit;
+  if (c > 0) {
+    if (!(b < 0)) return std::nullopt;  // outside and moving away
+    tHit = c / (-b + root);             // the near root, without cancellation
+  } else {
+    tHit = b > 0 ? -c / (b + root) : root - b;  // the far root
+  }
+  if (!(tHit > 0) || !std::isfinite(tHit)) return std::nullopt;
+  *t = tHit;
+  return SurfacePoint{p + wi * tHit, normalize(oc + wi * tHit)};
+}
+
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectDisk(Vec3 p, Vec3 wi, float* t) const {
+  const float denominator = dot(wi, shape_.normal);
+  if (denominator == 0) return std::nullopt;
+  const float tHit = dot(shape_.center - p, shape_.normal) / denominator;
+  if (!(tHit > 0) || !std::isfinite(tHit)) return std::nullopt;
+  const Vec3 q = p + wi * tHit;
+  const Vec3 d = q - shape_.center;
+  if (!(dot(d, d) <= shape_.radius * shape_.radius)) return std::nullopt;
+  *t = tHit;
+  return SurfacePoint{q, shape_.normal};
+}
+
+std::optional<AreaLight::SurfacePoint> AreaLight::intersect(Vec3 p, Vec3 wi, float* t) const {
+  switch (shape_.kind) {
+    case AreaLightShape::Kind::Triangles:
+      return intersectTriangles(p, wi, t);
+    case AreaLightShape::Kind::Sphere:
+      return intersectSphere(p, wi, t);
+    case AreaLightShape::Kind::Disk:
+      return intersectDisk(p, wi, t);
+  }
+  return std::nullopt;
+}
+
+bool AreaLight::outsideSphere(Vec3 p) const {
+  const Vec3 oc = p - shape_.center;
+  return dot(oc, oc) > shape_.radius * shape_.radius;
+}
+
+float AreaLight::spherePdf(Vec3 p) const {
+  const float sin2Max = shape_.radius * shape_.radius / dot(p - shape_.center, p - shape_.center);
+  const float cosMax = safeSqrt(1 - sin2Max);
+  // 1 - cos theta_max, without cancellation for a small, distant sphere.
+  const float oneMinusCosMax = sin2Max / (1 + cosMax);
+  return finiteDensity(1 / (kTwoPi * oneMinusCosMax));
+}
+
+float AreaLight::solidAnglePdf(float distance, Vec3 wi, Vec3 n) const {
+  return finiteDensity(distance * distance / (std::abs(dot(n, wi)) * area_));
+}
+
+LightSample AreaLight::fromSurfacePoint(Vec3 p, const SurfacePoint& q) const {
+  const Vec3 d = q.p - p;
+  const std::optional<Vec3> wi = unitVector(d);
+  if (!wi) return {};
+  const float distance = length(d);
+  return {*wi, emitted(q.n, -*wi), solidAnglePdf(distance, *wi, q.n), distance};
+}
+
+LightSample AreaLight::sampleSphere(Vec3 p, Vec2 u) const {
+  const Vec3 centre = shape_.center;
+  const float r = shape_.radius;
+  if (!outsideSphere(p)) {
+    const Vec3 n = sampleUniformSphere(u);
+    return fromSurfacePoint(p, {centre + n * r, n});
+  }
+  // Uniform in the cone of directions that see the sphere: cos theta uniform in
+  // [cos theta_max, 1], written through x = 1 - cos theta to keep small cones accurate.
+  const Vec3 toCentre = centre - p;
+  const float distance = length(toCentre);
+  const float sin2Max = (r / distance) * (r / distance);
+  const float oneMinusCosMax = sin2Max / (1 + safeSqrt(1 - sin2Max));
+  const float x = u.x * oneMinusCosMax;
+  const float sin2 = x * (2 - x);
+  const float sinTheta = safeSqrt(sin2), cosTheta = 1 - x;
+  const float phi = kTwoPi * u.y;
+  const Frame frame = Frame::fromX(toCentre / distance);
+  const Vec3 wi = normalize(frame.x * cosTheta + frame.y * (sinTheta * std::cos(phi)) +
+                            frame.z * (sinTheta * std::sin(phi)));
+  // The near intersection of that direction with the sphere.
+  const float tHit = distance * (cosTheta - safeSqrt(sin2Max - sin2));
+  const float pdf = spherePdf(p);
+  if (!(pdf > 0) || !isFinite(wi) || !std::isfinite(tHit)) return {};
+  // Seen from outside the sphere shows its front (outer) side.
+  return {wi, radiance_, pdf, tHit};
+}
+
+LightSample AreaLight::sample(Vec3 p, Vec2 u) const {
+  if (area_ == 0 || !isFinite(p)) return {};
+  u = clampSample(u);
+  switch (shape_.kind) {
+    case AreaLightShape::Kind::Triangles: {
+      // One number picks the triangle (by area) and is reused within it.
+      float ux;
+      const size_t k = triangleAreas_.sampleDiscrete(u.x, nullptr, &ux);
+      const float su = std::sqrt(ux);
+      const float b0 = 1 - su, b1 = u.y * su;
+      const Vec3 q = shape_.triangles[3 * k] * b0 + shape_.triangles[3 * k + 1] * b1 +
+                     shape_.triangles[3 * k + 2] * (1 - b0 - b1);
+      return fromSurfacePoint(p, {q, normals_[k]});
+    }
+    case AreaLightShape::Kind::Sphere:
+      return sampleSphere(p, u);
+    case AreaLightShape::Kind::Disk: {
+      const Vec2 d = sampleConcentricDisk(u);
+      const Vec3 q = shape_.center + (diskU_ * d.x + diskV_ * d.y) * shape_.radius;
+      return fromSurfacePoint(p, {q, shape_.normal});
+    }
+  }
+  return {};
+}
+
+std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi) const {
+  if (area_ == 0 || !isFinite(p) || !isFinite(wi)) return std::nullopt;
+  float t;
+  const std::optional<SurfacePoint> q = intersect(p, wi, &t);
+  if (!q) return std::nullopt;
+  if (shape_.kind == AreaLightShape::Kind::Sphere && outsideSphere(p))
+    return LightHit{radiance_, spherePdf(p), t};
+  return LightHit{emitted(q->n, -wi), solidAnglePdf(t, wi, q->n), t};
+}
+
+Color AreaLight::emitted(Vec3 n, Vec3 w) const {
+  const float c = dot(n, w);
+  return c > 0 || (twoSided_ && c < 0) ? radiance_ : Color();
+}
+
+float AreaLight::power(float) const {
+  return kPi * area_ * luminance(radiance_) * (twoSided_ ? 2.0f : 1.0f);
+}
+
+// ---- Light set ----------------------------------------------------------------------------
+
+namespace {
+
+// std::less, unlike <, orders unrelated pointers.
+bool byLight(const std::pair<const Light*, size_t>& a, const std::pair<const Light*, size_t>& b) {
+  return std::less<const Light*>()(a.first, b.first);
+}
+
+}  // namespace
+
+LightSet::LightSet(std::vector<const Light*> lights, float sceneRadius) {
+  const float radius = std::isfinite(sceneRadius) && sceneRadius > 0 ? sceneRadius : 1.0f;
+  std::vector<float> powers;
+  std::unordered_set<const Light*> seen;
+  for (const Light* light : lights) {
+    // A light listed twice would be counted twice by emission().
+    if (!light || !seen.insert(light).second) continue;
+    const float power = light->power(radius);
+    powers.push_back(std::isnan(power) ? 0.0f : std::min(power, std::numeric_limits<float>::max()));
+    if (light->isInfinite()) environments_.push_back(lights_.size());
+    indexOf_.emplace_back(light, lights_.size());
+    lights_.push_back(light);
+  }
+  std::sort(indexOf_.begin(), indexOf_.end(), byLight);
+  selection_ = Distribution1D(powers);
+}
+
+LightSet::Choice LightSet::choose(float u) const {
+  if (lights_.empty()) return {};
+  float probability;
+  const size_t i = selection_.sampleDiscrete(u, &probability);
+  return {lights_[i], probability};
+}
+
+float LightSet::probability(const Light* light) const {
+  const auto it = std::lower_bound(indexOf_.begin(), indexOf_.end(),
+                                   std::pair<const Light*, size_t>{light, 0}, byLight);
+  if (it == indexOf_.end() || it->first != light) return 0;
+  return selection_.discreteProbability(it->second);
+}
+
+LightSet::Emission LightSet::emission(Vec3 p, Vec3 wi) const {
+  Emission nearest;
+  float nearestDistance = kInfinity;
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const Light* light = lights_[i];
+    if (light->isDelta() || light->isInfinite()) continue;
+    const std::optional<LightHit> hit = light->hit(p, wi);
+    if (!hit || !(hit->distance < nearestDistance)) continue;
+    nearestDistance = hit->distance;
+    nearest = {light, *hit};
+    nearest.hit.pdf *= selection_.discreteProbability(i);
+  }
+  return nearest.light ? nearest : environmentEmission(p, wi);
+}
+
+LightSet::Emission LightSet::environmentEmission(Vec3 p, Vec3 wi) const {
+  Emission environment;
+  for (size_t i : environments_) {
+    const std::optional<LightHit> hit = lights_[i]->hit(p, wi);
+    if (!hit) continue;
+    if (!environment.light) environment.light = lights_[i];
+    environment.hit.Le += hit->Le;
+    environment.hit.pdf += selection_.discreteProbability(i) * hit->pdf;
+  }
+  return environment;
+}
+
+LightSet::Sampled LightSet::sample(Vec3 p, float uChoice, Vec2 u) const {
+  const Choice choice = choose(uChoice);
+  if (!choice.light) return {};
+  Sampled s{choice.light, choice.light->sample(p, u)};
+  if (choice.light->isInfinite() && environments_.size() > 1) {
+    // The environments act as one light whose density is their mixture.
+    const Emission e = environmentEmission(p, s.sample.wi);
+    s.sample.Li = e.hit.Le;
+    s.sample.pdf = e.hit.pdf;
+  } else {
+    s.sample.pdf *= choice.probability;
+  }
+  return s;
+}
+
+}  // namespace shading

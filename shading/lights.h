@@ -1,0 +1,265 @@
+// Lights (interface.md, "Lights"), in the renderer's world space (camera space for REYES). Every
+// light samples directions toward itself from a shading point with a density per unit solid
+// angle; area and environment lights also answer, for a direction drawn by a BSDF, what they
+// would send along it and with which density they would have drawn it (for MIS).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "shading/color.h"
+#include "shading/distribution.h"
+#include "shading/ray_query.h"
+#include "shading/transform.h"
+#include "shading/vecmath.h"
+
+namespace shading {
+
+struct LightSample {
+  Vec3 wi;        // unit, from the shading point toward the light
+  Color Li;       // radiance arriving along wi; for a delta light, the irradiance it gives
+                  // a surface facing it (then pdf is 1)
+  float pdf = 0;  // per unit solid angle; 0 when the light sends nothing toward the point
+  float distance = std::numeric_limits<float>::infinity();  // to the sampled point on the light
+};
+
+// What an area or environment light sends along a direction, if nothing is in the way.
+struct LightHit {
+  Color Le;       // radiance arriving at the shading point
+  float pdf = 0;  // the density sample() would have drawn this direction with
+  float distance = std::numeric_limits<float>::infinity();
+};
+
+class Light {
+ public:
+  virtual ~Light() = default;
+  // Distant and point lights: reached by light sampling only.
+  virtual bool isDelta() const = 0;
+  // Environment lights: hit from every direction, at distance infinity, behind everything else.
+  virtual bool isInfinite() const { return false; }
+  // `u` in [0, 1)^2.
+  virtual LightSample sample(Vec3 p, Vec2 u) const = 0;
+  // The light seen from p along the unit direction wi; nothing for delta lights or a miss.
+  virtual std::optional<LightHit> hit(Vec3 p, Vec3 wi) const = 0;
+  // Luminance of the emitted power, for choosing among lights. Distant and environment lights
+  // count the power falling on a disc of the scene's radius (for the environment, the mean
+  // over the disc's orientations), so that all lights compare on one scale.
+  virtual float power(float sceneRadius) const = 0;
+  // The ray-traced object that is this light's shape (area lights), or kNoObject.
+  virtual uint32_t object() const { return kNoObject; }
+};
+
+// Irradiance `intensity * lightcolor` from the direction `toLight` (normalised here). A zero or
+// non-finite direction, and negative or non-finite irradiance components, give no light.
+// Power: pi r^2 luminance(E).
+class DistantLight final : public Light {
+ public:
+  DistantLight(Vec3 toLight, Color irradiance);
+  bool isDelta() const override { return true; }
+  LightSample sample(Vec3 p, Vec2 u) const override;
+  std::optional<LightHit> hit(Vec3, Vec3) const override { return std::nullopt; }
+  float power(float sceneRadius) const override;
+
+ private:
+  Vec3 toLight_;
+  Color irradiance_;
+};
+
+// Radiant intensity `intensity * lightcolor` from a point; irradiance falls off as 1/d^2. A
+// shading point at the light gets nothing (pdf 0). Power: 4 pi luminance(I).
+class PointLight final : public Light {
+ public:
+  PointLight(Vec3 position, Color intensity);
+  bool isDelta() const override { return true; }
+  LightSample sample(Vec3 p, Vec2 u) const override;
+  std::optional<LightHit> hit(Vec3, Vec3) const override { return std::nullopt; }
+  float power(float sceneRadius) const override;
+
+ private:
+  Vec3 position_;
+  Color intensity_;
+};
+
+// A latitude-longitude radiance map, row 0 at the top (+y in light space), as OpenImageIO's
+// "latlong" environment maps are laid out. Texels are linear RGB, row after row.
+//
+// The mapping is OpenImageIO's for y-up maps (TextureSystem::environment): a light-space
+// direction (x, y, z) has s = atan2(-x, z) / 2pi + 0.5 across and t = acos(y) / pi down, so the
+// centre column looks along +z, s = 0.25 along +x and s = 0.75 along -x.
+struct LatLongImage {
+  int width = 0, height = 0;
+  std::vector<Color> texels;
+};
+
+// Radiance `scale * map(direction)` from every direction (or `scale` alone without a map).
+// `lightToWorld` places the map: only its orthogonal part is used (the nearest rotation, with a
+// reflection kept so that a left-handed world still sees the map unmirrored); scale and shear
+// are normalised away, and a singular or non-finite matrix counts as the identity. Texels are
+// looked up piecewise constant (OpenImageIO's "closest"), negative and non-finite components
+// count as 0, and a map whose size does not match its texels is ignored.
+//
+// Sampling picks a texel with probability proportional to luminance times its solid angle, and
+// a direction uniformly in the texel's solid angle (uniform in phi and cos theta), so the
+// density is exactly luminance / (the integral of luminance over the sphere): zero where the
+// map is black, finite at the poles. An all-black map, and no map, sample the sphere
+// uniformly. Hits report distance infinity.
+//
+// Power: pi^2 r^2 mean luminance, the flux through one side of a disc of radius r averaged over
+// its orientations (pi r^2 times the mean irradiance, pi times the mean radiance), which makes
+// a constant environment compare with a distant light of irradiance pi L.
+class EnvironmentLight final : public Light {
+ public:
+  EnvironmentLight(const Matrix4& lightToWorld, Color scale, LatLongImage map = {});
+  bool isDelta() const override { return false; }
+  bool isInfinite() const override { return true; }
+  LightSample sample(Vec3 p, Vec2 u) const override;
+  std::optional<LightHit> hit(Vec3 p, Vec3 wi) const override;
+  float power(float sceneRadius) const override;
+  // The radiance arriving along the world-space direction wi (toward the light; any length).
+  Color radiance(Vec3 wi) const;
+
+ private:
+  struct Texel {
+    Color value;  // scale times the map
+    float pdf;    // per unit solid angle
+  };
+  Texel lookup(Vec3 wiLight) const;
+  Vec3 toLight(Vec3 w) const;
+  Vec3 toWorld(Vec3 w) const;
+
+  Vec3 rows_[3];  // the orthogonal lightToWorld: world = x rows_[0] + y rows_[1] + z rows_[2]
+  Color scale_;
+  LatLongImage map_;
+  std::vector<double> rowCos_;  // cos theta of the row edges, top to bottom: 1 ... -1
+  Distribution2D distribution_;
+  float integralLuminance_ = 0;  // of the radiance over the sphere
+};
+
+// The shape of an area light: a triangle mesh (any surface, tessellated), or an analytic sphere
+// or disk sampled by solid angle or by area.
+struct AreaLightShape {
+  enum class Kind { Triangles, Sphere, Disk } kind = Kind::Triangles;
+  std::vector<Vec3> triangles;  // Triangles: 3 vertices each, front side counter-clockwise
+                                // about the normal (p1 - p0) x (p2 - p0)
+  Vec3 center;                  // Sphere, Disk
+  float radius = 0;             // Sphere, Disk
+  Vec3 normal;                  // Disk: unit normal of the front side
+};
+
+// Radiance `intensity * lightcolor` from the front side of its shape (both sides if twosided).
+// Spheres are sampled by the solid angle of their cone (by area from inside); triangles and
+// disks by area, the density converted to solid angle. A one-sided light seen from behind still
+// samples (pdf as drawn) with Li = 0.
+//
+// hit() intersects the shape analytically (triangles through a BVH) and reports the nearest
+// point with t > 0 and the density of that point. That is the density light sampling gives the
+// same surface point, which is what MIS needs: a light sample of a farther point on the same
+// ray is hidden by the nearer one (so the density integrates over the sphere to the fraction
+// of the shape's sampling probability that is visible: 1 unless the shape overlaps itself as
+// seen from p).
+//
+// Degenerate shapes emit nothing: non-finite vertices and zero-area triangles are dropped, and
+// a sphere or disk with a radius that is not positive and finite, or a disk normal of zero
+// length, leaves no shape. Power: pi A luminance(L), twice that when two-sided.
+class AreaLight final : public Light {
+ public:
+  AreaLight(AreaLightShape shape, Color radiance, bool twoSided, uint32_t object);
+  bool isDelta() const override { return false; }
+  LightSample sample(Vec3 p, Vec2 u) const override;
+  std::optional<LightHit> hit(Vec3 p, Vec3 wi) const override;
+  float power(float sceneRadius) const override;
+  uint32_t object() const override { return object_; }
+  // The radiance leaving a point of the shape with normal n toward direction w.
+  Color emitted(Vec3 n, Vec3 w) const;
+
+ private:
+  struct SurfacePoint {
+    Vec3 p, n;  // n: unit normal of the front side
+  };
+  // Bounds of triangles [first, first + count) of shape_.triangles (a leaf), or of the two
+  // children (count 0) at the next node and at `first`.
+  struct BvhNode {
+    Vec3 lo, hi;
+    uint32_t first = 0, count = 0;
+  };
+  void buildTriangles();
+  uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
+                    const std::vector<Vec3>& centroids, const std::vector<Vec3>& vertices);
+  std::optional<SurfacePoint> intersect(Vec3 p, Vec3 wi, float* t) const;
+  std::optional<SurfacePoint> intersectTriangles(Vec3 p, Vec3 wi, float* t) const;
+  std::optional<SurfacePoint> intersectSphere(Vec3 p, Vec3 wi, float* t) const;
+  std::optional<SurfacePoint> intersectDisk(Vec3 p, Vec3 wi, float* t) const;
+  LightSample sampleSphere(Vec3 p, Vec2 u) const;
+  LightSample fromSurfacePoint(Vec3 p, const SurfacePoint& q) const;
+  float solidAnglePdf(float distance, Vec3 wi, Vec3 n) const;
+  bool outsideSphere(Vec3 p) const;
+  float spherePdf(Vec3 p) const;  // the cone sampling density, from outside
+
+  AreaLightShape shape_;  // triangles: only those kept, in BVH order
+  Color radiance_;
+  bool twoSided_;
+  uint32_t object_;
+  float area_ = 0;             // 0: no shape, no light
+  std::vector<Vec3> normals_;  // Triangles: unit, one per triangle
+  Distribution1D triangleAreas_;
+  std::vector<BvhNode> bvh_;
+  Vec3 diskU_, diskV_;  // Disk: unit vectors spanning its plane
+};
+
+// The lights that illuminate a set of shading points, chosen by power when there are several
+// (uniformly when every power is 0; a non-finite power counts as the largest float). A scene
+// radius that is not positive and finite counts as 1, so that distant and environment lights
+// keep a chance of being chosen.
+class LightSet {
+ public:
+  LightSet() = default;
+  LightSet(std::vector<const Light*> lights, float sceneRadius);
+
+  bool empty() const { return lights_.empty(); }
+  std::span<const Light* const> lights() const { return lights_; }
+  // Picks a light with probability proportional to its power; `u` in [0, 1).
+  struct Choice {
+    const Light* light = nullptr;
+    float probability = 0;
+  };
+  Choice choose(float u) const;
+  float probability(const Light* light) const;
+
+  // The nearest area light or, with none in the way, the environment, seen from p along wi:
+  // its radiance, distance and the density with which light sampling (choice times the light's
+  // own density) would have drawn wi. The light is returned so that a shadow ray can target it.
+  // With several environment (isInfinite) lights, the radiance is their sum and the density the
+  // mixture sum_i P_i pdf_i (light is the first of them): MIS against it is exact with light
+  // samples from sample() below, which treats the environments as one light in the same way.
+  struct Emission {
+    const Light* light = nullptr;
+    LightHit hit;
+  };
+  Emission emission(Vec3 p, Vec3 wi) const;
+
+  // A light chosen with `uChoice` and a sample of it with `u`, whose pdf includes the choice
+  // probability (for a delta light: the probability alone), the pair MIS compares with
+  // emission(). With one environment light this is choose() then Light::sample(); with several,
+  // a sample of one of them carries their summed radiance and mixture density, as emission()
+  // reports them.
+  struct Sampled {
+    const Light* light = nullptr;
+    LightSample sample;
+  };
+  Sampled sample(Vec3 p, float uChoice, Vec2 u) const;
+
+ private:
+  Emission environmentEmission(Vec3 p, Vec3 wi) const;
+
+  std::vector<const Light*> lights_;
+  std::vector<std::pair<const Light*, size_t>> indexOf_;  // sorted by pointer
+  std::vector<size_t> environments_;                      // indices of the isInfinite lights
+  Distribution1D selection_;
+};
+
+}  // namespace shading

@@ -1,0 +1,204 @@
+// shading/direct_lighting.h: the estimators against answers known in closed form or by
+// quadrature, for every strategy and both BSDF samplings.
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "app/hair_albedo.h"
+#include "hair/hair_fibre_bsdf.h"
+#include "shading/direct_lighting.h"
+#include "shading/lambertian.h"
+#include "shading/lights.h"
+#include "tests/lighting/lighting_test_support.h"
+
+using shading::BsdfSampling;
+using shading::Color;
+using shading::LightingStrategy;
+using shading::ShadingPoint;
+using shading::Vec3;
+
+namespace {
+
+const LightingStrategy kStrategies[] = {LightingStrategy::Mis, LightingStrategy::Light,
+                                        LightingStrategy::Bsdf};
+const BsdfSampling kSamplings[] = {BsdfSampling::Importance, BsdfSampling::Uniform};
+
+std::string name(LightingStrategy s) {
+  return s == LightingStrategy::Mis ? "mis" : s == LightingStrategy::Light ? "light" : "bsdf";
+}
+std::string name(BsdfSampling s) {
+  return s == BsdfSampling::Importance ? "importance" : "uniform";
+}
+
+// `count` copies of one point that differ only in their sample patterns, lit once each; the
+// luminance of each result.
+std::vector<double> litCopies(ShadingPoint point, int count, const shading::RayQuery& rays,
+                              const shading::DirectLightingOptions& options,
+                              shading::LightingStats& stats) {
+  std::vector<ShadingPoint> points(count, point);
+  for (int i = 0; i < count; ++i)
+    points[i].sampleSeed = 1000 + i;
+  std::vector<Color> radiance(count);
+  shading::addDirectLighting(points, rays, options, radiance, stats);
+  std::vector<double> values;
+  for (const Color& c : radiance)
+    values.push_back(shading::luminance(c));
+  return values;
+}
+
+ShadingPoint surfacePoint(const shading::Bsdf& bsdf, const shading::LightSet& lights) {
+  ShadingPoint p;
+  p.Ng = {0, 0, 1};
+  p.wo = shading::normalize(Vec3{0.3f, 0, 1});
+  p.geometry = {0, shading::kAnyElement};
+  p.bsdf = &bsdf;
+  p.lights = &lights;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("A matte surface in a constant environment reflects Kd L with every estimator",
+          "[lighting][direct]") {
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(2.0f));
+  const shading::LightSet lights({&sky}, 10);
+  const tests::OpenSky rays;
+  for (BsdfSampling sampling : kSamplings) {
+    const shading::LambertianBsdf matte({0, 0, 1}, shading::normalize(Vec3{0.3f, 0, 1}),
+                                        Color(0.5f), sampling);
+    for (LightingStrategy strategy : kStrategies) {
+      INFO(name(strategy) << ", " << name(sampling));
+      shading::LightingStats stats;
+      const auto values = litCopies(surfacePoint(matte, lights), 4096, rays, {strategy, 4}, stats);
+      const tests::Estimate e = tests::estimate(values);
+      INFO("mean " << e.mean << " +- " << e.standardError);
+      // Kd L = 1. The bound is 4 standard errors; the error itself must be small for the test
+      // to mean something.
+      CHECK(std::abs(e.mean - 1.0) < 4 * e.standardError + 1e-6);
+      CHECK(e.standardError < 0.01);
+      CHECK(stats.nonfiniteSamples == 0);
+    }
+  }
+}
+
+TEST_CASE("Cosine-sampled BSDF samples of a matte surface under a constant sky have no variance",
+          "[lighting][direct]") {
+  // value / pdf = Kd for every cosine-weighted direction, and the sky is the same everywhere.
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(2.0f));
+  const shading::LightSet lights({&sky}, 10);
+  const tests::OpenSky rays;
+  const shading::LambertianBsdf matte({0, 0, 1}, {0, 0, 1}, Color(0.5f), BsdfSampling::Importance);
+  shading::LightingStats stats;
+  for (double v :
+       litCopies(surfacePoint(matte, lights), 64, rays, {LightingStrategy::Bsdf, 8}, stats))
+    CHECK(v == Approx(1.0).epsilon(1e-5));
+}
+
+TEST_CASE("A strand in a constant environment shows its directional albedo",
+          "[lighting][direct][hair]") {
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(1.0f));
+  const shading::LightSet lights({&sky}, 10);
+  const tests::OpenSky rays;
+  hair::HairParameters params;
+  params.Kd = 0.2f;
+  for (BsdfSampling sampling : kSamplings) {
+    const hair::HairBsdf material(params, sampling);
+    const Vec3 tangent{0, 1, 0};
+    const Vec3 wo = shading::normalize(Vec3{0.2f, 0.5f, -1});
+    const hair::HairFibreBsdf fibre(material, tangent, wo, Color(0.6f, 0.4f, 0.2f), 7);
+    const double albedo = shading::luminance(app::directionalAlbedo(material, fibre.point()));
+    ShadingPoint p;
+    p.tangent = tangent;
+    p.width = 0.01f;
+    p.wo = wo;
+    p.bsdf = &fibre;
+    p.lights = &lights;
+    for (LightingStrategy strategy : kStrategies) {
+      INFO(name(strategy) << ", " << name(sampling) << ", albedo " << albedo);
+      shading::LightingStats stats;
+      const tests::Estimate e = tests::estimate(litCopies(p, 4096, rays, {strategy, 8}, stats));
+      INFO("mean " << e.mean << " +- " << e.standardError);
+      CHECK(std::abs(e.mean - albedo) < 4 * e.standardError + 1e-5 * albedo);
+      CHECK(e.standardError < 0.02 * albedo);
+      CHECK(stats.nonfiniteSamples == 0);
+    }
+  }
+}
+
+TEST_CASE("A strand under a distant light shows E S(wi, wo) cos(theta_i) exactly",
+          "[lighting][direct][hair]") {
+  const Vec3 toLight = shading::normalize(Vec3{0.4f, 0.3f, -1});
+  const shading::DistantLight sun(toLight, Color(3.0f, 2.0f, 1.0f));
+  const shading::LightSet lights({&sun}, 10);
+  const tests::OpenSky rays;
+  const hair::HairBsdf material;
+  const Vec3 tangent = shading::normalize(Vec3{0, 1, 0.2f});
+  const Vec3 wo{0, 0, -1};
+  const hair::HairFibreBsdf fibre(material, tangent, wo, Color(0.6f, 0.4f, 0.2f), 3);
+  const Color expected = fibre.eval(toLight).value * Color(3.0f, 2.0f, 1.0f);
+  ShadingPoint p;
+  p.tangent = tangent;
+  p.width = 0.01f;
+  p.wo = wo;
+  p.bsdf = &fibre;
+  p.lights = &lights;
+  for (LightingStrategy strategy : kStrategies) {
+    INFO(name(strategy));
+    std::vector<Color> radiance(1);
+    shading::LightingStats stats;
+    shading::addDirectLighting({&p, 1}, rays, {strategy, 4}, radiance, stats);
+    CHECK(radiance[0].r == Approx(expected.r).epsilon(1e-5));
+    CHECK(radiance[0].g == Approx(expected.g).epsilon(1e-5));
+    CHECK(radiance[0].b == Approx(expected.b).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("Shadow rays scale every contribution by the transmittance", "[lighting][direct]") {
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(2.0f));
+  const Vec3 toLight = shading::normalize(Vec3{0.4f, 0.3f, 1});
+  const shading::DistantLight sun(toLight, Color(1.0f));
+  const shading::LightSet lights({&sky, &sun}, 10);
+  const shading::LambertianBsdf matte({0, 0, 1}, {0, 0, 1}, Color(0.5f), BsdfSampling::Importance);
+  const ShadingPoint p = surfacePoint(matte, lights);
+  for (LightingStrategy strategy : kStrategies) {
+    INFO(name(strategy));
+    std::vector<Color> open(1), half(1), blocked(1);
+    shading::LightingStats stats;
+    shading::addDirectLighting({&p, 1}, tests::OpenSky(false, 1.0f), {strategy, 8}, open, stats);
+    shading::addDirectLighting({&p, 1}, tests::OpenSky(false, 0.5f), {strategy, 8}, half, stats);
+    shading::addDirectLighting({&p, 1}, tests::OpenSky(false, 0.0f), {strategy, 8}, blocked, stats);
+    CHECK(open[0].r > 0);
+    CHECK(half[0].r == Approx(0.5 * open[0].r).epsilon(1e-6));
+    CHECK(blocked[0].r == 0);
+    CHECK(stats.shadowRays > 0);
+  }
+}
+
+TEST_CASE("A point's lighting does not depend on the points it is batched with",
+          "[lighting][direct]") {
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(1.0f));
+  const shading::LightSet lights({&sky}, 10);
+  const tests::OpenSky rays;
+  const hair::HairBsdf material;
+  std::vector<hair::HairFibreBsdf> fibres;
+  fibres.reserve(64);
+  std::vector<ShadingPoint> points(64);
+  for (int i = 0; i < 64; ++i) {
+    const Vec3 tangent = shading::normalize(Vec3{std::sin(0.1f * i), 1, 0.3f});
+    fibres.emplace_back(material, tangent, Vec3{0, 0, -1}, Color(0.5f), i);
+    points[i].tangent = tangent;
+    points[i].width = 0.01f;
+    points[i].wo = {0, 0, -1};
+    points[i].bsdf = &fibres.back();
+    points[i].lights = &lights;
+    points[i].sampleSeed = 77 + i;
+  }
+  shading::LightingStats stats;
+  std::vector<Color> together(64);
+  shading::addDirectLighting(points, rays, {LightingStrategy::Mis, 16}, together, stats);
+  for (int i = 0; i < 64; ++i) {
+    std::vector<Color> alone(1);
+    shading::addDirectLighting({&points[i], 1}, rays, {LightingStrategy::Mis, 16}, alone, stats);
+    CHECK(alone[0] == together[i]);
+  }
+}
