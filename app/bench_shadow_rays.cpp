@@ -9,7 +9,11 @@
 //   (b) by rtcOccluded1, ray by ray, and (c) by rtcOccluded1M per batch, on an Embree scene of
 //       the same curves and triangles without filter functions, the rays starting past their
 //       strand's own neighbourhood (tnear = the self distance) instead of ignoring it.
-// Prints rays per second for each, ours / raw, and how often the answers agree. With --opacity
+// Prints rays per second for each, ours / raw, and how often the answers agree. Then the same
+// scene is rendered (--width x --height, --samples light and BSDF samples per point, the example
+// scenes' environment and two distant lights), and the renderer's own shadow rays per second and
+// per thread (its rays, as the shading stages time them) are set against the raw rate above, with
+// the share of render time spent outside ray queries. With --opacity
 // below 1 the hair is semi-transparent for RayScene (every strand crossed costs a filter call
 // and traversal goes on), while raw Embree still stops at the first strand.
 #include <embree3/rtcore.h>
@@ -33,6 +37,7 @@
 #include "app/machine_info.h"
 #include "reyes/curves.h"
 #include "reyes/ray_scene.h"
+#include "reyes/renderer.h"
 #include "reyes/scene_builder.h"
 #include "shading/frame.h"
 #include "shading/rng.h"
@@ -61,14 +66,16 @@ struct Options {
   int repeats = 5;
   uint64_t seed = 1;
   float opacity = 1;
+  int width = 640, height = 360, samples = 4;
 };
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (i + 1 < argc && (a == "--strands" || a == "--points" || a == "--threads" ||
-                         a == "--repeats" || a == "--seed")) {
+    if (i + 1 < argc &&
+        (a == "--strands" || a == "--points" || a == "--threads" || a == "--repeats" ||
+         a == "--seed" || a == "--width" || a == "--height" || a == "--samples")) {
       const long value = std::strtol(argv[++i], nullptr, 10);
       if (value <= 0) fail("bad value for " + a);
       if (a == "--strands") o.strands = static_cast<int>(value);
@@ -76,13 +83,17 @@ Options parse(int argc, char** argv) {
       if (a == "--threads") o.threads = static_cast<int>(value);
       if (a == "--repeats") o.repeats = static_cast<int>(value);
       if (a == "--seed") o.seed = static_cast<uint64_t>(value);
+      if (a == "--width") o.width = static_cast<int>(value);
+      if (a == "--height") o.height = static_cast<int>(value);
+      if (a == "--samples") o.samples = static_cast<int>(value);
     } else if (i + 1 < argc && a == "--opacity") {
       o.opacity = std::strtof(argv[++i], nullptr);
       if (!(o.opacity > 0 && o.opacity <= 1)) fail("--opacity must be in (0, 1]");
     } else {
       std::fprintf(stderr,
                    "usage: bench_shadow_rays [--strands N] [--points N] [--threads N] "
-                   "[--repeats N] [--seed N] [--opacity O]\n");
+                   "[--repeats N] [--seed N] [--opacity O] [--width W] [--height H] "
+                   "[--samples N]\n");
       std::exit(a == "--help" || a == "-h" ? 0 : 2);
     }
   }
@@ -207,6 +218,45 @@ Result run(const std::vector<Ray>& rays, int repeats,
   return result;
 }
 
+// Renders the scene and reports the renderer's shadow-ray rate against `rawRate` (rays per second
+// and thread of raw Embree toward the key light).
+void renderScene(const std::string& text, const Options& options, double rawRate) {
+  const reyes::OptionOverrides overrides = [&](reyes::Camera& c, reyes::RenderOptions& o) {
+    c.xResolution = options.width;
+    c.yResolution = options.height;
+    o.shadingSamples = options.samples;
+    o.threads = options.threads;
+    o.seed = options.seed;
+  };
+  reyes::Scene scene;
+  reyes::rib::Diagnostics diag;
+  if (!reyes::loadSceneFromString(text, "scalp.rib", scene, diag, overrides))
+    fail("the scene has errors:\n" + diag.str());
+  reyes::RenderStats stats;
+  const auto start = Clock::now();
+  reyes::render(scene, stats);
+  const double wall = seconds(start);
+  const shading::LightingStats& l = stats.shading.lighting;
+  const double threadSeconds = wall * stats.threads;
+  const double raySeconds = l.shadowRaySeconds + l.indirectRaySeconds;
+  const double renderRate = static_cast<double>(l.shadowRays) / l.shadowRaySeconds;
+  std::printf("\nrender %dx%d, %d light + %d BSDF samples per point, %d threads: %.2f s wall\n",
+              options.width, options.height, options.samples, options.samples, stats.threads, wall);
+  std::printf(
+      "  %llu shading points, %llu shadow rays: %.3f M rays/s per thread = %.0f%% of raw "
+      "rtcOccluded1 toward the key light (%.3f)\n",
+      static_cast<unsigned long long>(stats.shading.shadingPoints),
+      static_cast<unsigned long long>(l.shadowRays), renderRate * 1e-6, 100 * renderRate / rawRate,
+      rawRate * 1e-6);
+  std::printf(
+      "  thread time %.2f s: ray queries %.2f s (%.0f%%), outside ray queries %.0f%% "
+      "(shade %.2f s of which not rays %.2f s; dice %.2f, hide %.2f, filter %.2f, "
+      "BVH %.2f)\n",
+      threadSeconds, raySeconds, 100 * raySeconds / threadSeconds,
+      100 * (1 - raySeconds / threadSeconds), stats.shadeSeconds, stats.shadeSeconds - raySeconds,
+      stats.diceSeconds, stats.hideSeconds, stats.filterSeconds, stats.bvhBuildSeconds);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -302,6 +352,7 @@ int main(int argc, char** argv) {
   std::printf("%-18s %10s %14s %14s %14s %9s %9s %8s\n", "rays", "count", "ours Mrays/s",
               "raw 1 Mrays/s", "raw 1M Mrays/s", "ours/1", "ours/1M", "agree");
 
+  double rawKeyRate = 0;  // raw rtcOccluded1 toward the key light, rays per second and thread
   for (const RaySet* set : {&toKey, &random}) {
     const std::vector<Ray>& rs = set->rays;
     const Result ours = run(rs, options.repeats, [&](size_t first, size_t n, uint8_t* blocked) {
@@ -342,6 +393,8 @@ int main(int argc, char** argv) {
                 rs.size(), oursRate * 1e-6, singleRate * 1e-6, streamRate * 1e-6,
                 100 * oursRate / singleRate, 100 * oursRate / streamRate, 100 * agree / n);
     std::printf("%-18s %.1f%% of rays blocked\n", "", 100 * blockedCount / n);
+    if (set == &toKey) rawKeyRate = singleRate / options.threads;
   }
+  renderScene(text, options, rawKeyRate);
   return 0;
 }

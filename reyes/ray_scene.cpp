@@ -341,6 +341,7 @@ struct QueryContext {
   RTCIntersectContext embree;
   const Ray* rays;   // the batch, indexed by RTCRay::id
   RayState* states;  // shadow rays only
+  float start;       // Embree's t of each ray's own origin (see RayScene::Impl::rayStart)
 };
 static_assert(std::is_standard_layout_v<QueryContext>);
 
@@ -362,7 +363,7 @@ void selfAndTargetFilter(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const Ray& ray = ctx.rays[RTCRayN_id(args->ray, args->N, i)];
     if (ignored(ray, object, RTCHitN_primID(args->hit, args->N, i),
-                RTCRayN_tfar(args->ray, args->N, i)))
+                RTCRayN_tfar(args->ray, args->N, i) - ctx.start))
       args->valid[i] = 0;
   }
 }
@@ -375,7 +376,7 @@ void curveOcclusionFilter(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const unsigned id = RTCRayN_id(args->ray, args->N, i);
     const uint32_t primID = RTCHitN_primID(args->hit, args->N, i);
-    if (ignored(ctx.rays[id], object, primID, RTCRayN_tfar(args->ray, args->N, i))) {
+    if (ignored(ctx.rays[id], object, primID, RTCRayN_tfar(args->ray, args->N, i) - ctx.start)) {
       args->valid[i] = 0;
       continue;
     }
@@ -400,11 +401,15 @@ bool traceable(const Ray& ray) {
          dot(ray.direction, ray.direction) > 0 && !std::isnan(ray.tMax);
 }
 
-void initRay(RTCRay& r, const Ray& ray, unsigned id) {
-  r.org_x = ray.origin.x, r.org_y = ray.origin.y, r.org_z = ray.origin.z;
+// The Embree ray starts `start` before the ray's origin, with tnear = start: hits before the
+// origin are outside the ray, and a hit on a curve just past the origin is at least `start`
+// from Embree's origin (see RayScene::Impl::rayStart).
+void initRay(RTCRay& r, const Ray& ray, unsigned id, float start) {
+  const Vec3 o = ray.origin - ray.direction * start;
+  r.org_x = o.x, r.org_y = o.y, r.org_z = o.z;
   r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
-  r.tnear = 0;
-  r.tfar = ray.tMax;
+  r.tnear = start;
+  r.tfar = ray.tMax + start;
   r.time = 0;
   r.mask = ~0u;  // Embree is built with ray masks: a zero mask misses everything
   r.id = id;
@@ -423,6 +428,29 @@ Scratch& scratch() {
   return s;
 }
 
+Bound3 sceneBound(RTCScene scene) {
+  RTCBounds b;
+  rtcGetSceneBounds(scene, &b);
+  Bound3 out;
+  if (b.lower_x <= b.upper_x) {
+    out.extend(Vec3{b.lower_x, b.lower_y, b.lower_z});
+    out.extend(Vec3{b.upper_x, b.upper_y, b.upper_z});
+  }
+  return out;
+}
+
+// RayScene::Impl::rayStart for these objects: twice the largest curve radius, with a margin for
+// rounding, but never more than the scene's size (beyond it no hit is near an origin anyway).
+float rayStart(const std::vector<Object>& objects, const Bound3& sceneBound) {
+  float largestRadius = 0;
+  for (const Object& object : objects)
+    for (size_t i = 3; i < object.controlPoints.size(); i += 4)
+      largestRadius = std::max(largestRadius, object.controlPoints[i]);
+  const float size = sceneBound.empty() ? 0.0f : length(sceneBound.hi - sceneBound.lo);
+  const float start = std::min(2.0f * largestRadius * 1.01f, size);
+  return std::isfinite(start) ? start : 0.0f;
+}
+
 }  // namespace
 
 struct RayScene::Impl {
@@ -431,6 +459,11 @@ struct RayScene::Impl {
   std::vector<Object> objects;
   std::unordered_map<const void*, uint32_t> sourceObjects;
   mutable std::atomic<uint64_t> occlusionRays{0}, intersectionRays{0};
+  // Embree drops curve hits closer to the ray's origin than twice the curve's radius (its
+  // self-intersection avoidance for rays that leave a curve), so a strand lying closer than its
+  // width to a surface would not shadow it. Every Embree ray therefore starts this far before
+  // its origin: the widest curve's width, a little more, and at most the scene's size.
+  float rayStart = 0;
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -491,11 +524,11 @@ struct RayScene::Impl {
         out[i] = Color(traceable(rays[i]) ? 1.f : 0.f);
         continue;
       }
-      initRay(s.rays.emplace_back(), rays[i], static_cast<unsigned>(i));
+      initRay(s.rays.emplace_back(), rays[i], static_cast<unsigned>(i), rayStart);
       s.states[i].transmittance = Color(1);
       s.states[i].crossings.clear();
     }
-    QueryContext ctx{{}, rays.data(), s.states.data()};
+    QueryContext ctx{{}, rays.data(), s.states.data(), rayStart};
     rtcInitIntersectContext(&ctx.embree);
     // Shadow rays from a grid leave nearby points toward one light, or toward directions drawn
     // at random: measured on hair (app/bench_shadow_rays), Embree's coherent streams and
@@ -514,18 +547,18 @@ struct RayScene::Impl {
       out[i] = RayHit{};
       if (!traceable(rays[i]) || !(rays[i].tMax > 0)) continue;
       RTCRayHit& rh = s.rayHits.emplace_back();
-      initRay(rh.ray, rays[i], static_cast<unsigned>(i));
+      initRay(rh.ray, rays[i], static_cast<unsigned>(i), rayStart);
       rh.hit.geomID = rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     }
-    QueryContext ctx{{}, rays.data(), nullptr};
+    QueryContext ctx{{}, rays.data(), nullptr, rayStart};
     rtcInitIntersectContext(&ctx.embree);
     ctx.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;  // indirect paths scatter
     rtcIntersect1M(scene, &ctx.embree, s.rayHits.data(), static_cast<unsigned>(s.rayHits.size()),
                    sizeof(RTCRayHit));
     for (const RTCRayHit& rh : s.rayHits)
       if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-        out[rh.ray.id] = describe(rays[rh.ray.id], rh.ray.tfar, rh.hit);
+        out[rh.ray.id] = describe(rays[rh.ray.id], rh.ray.tfar - rayStart, rh.hit);
   }
 
   RayHit describe(const Ray& ray, float t, const RTCHit& h) const {
@@ -650,6 +683,7 @@ std::unique_ptr<RayScene> RayScene::build(std::span<const std::unique_ptr<Primit
   }
   rtcCommitScene(impl->scene);
   impl->check("build the scene");
+  impl->rayStart = rayStart(impl->objects, sceneBound(impl->scene));
   return std::unique_ptr<RayScene>(new RayScene(std::move(impl)));
 }
 
@@ -700,14 +734,7 @@ float RayScene::selfDistance(uint32_t object) const {
 }
 
 Bound3 RayScene::bound() const {
-  RTCBounds b;
-  rtcGetSceneBounds(impl_->scene, &b);
-  Bound3 out;
-  if (b.lower_x <= b.upper_x) {
-    out.extend(Vec3{b.lower_x, b.lower_y, b.lower_z});
-    out.extend(Vec3{b.upper_x, b.upper_y, b.upper_z});
-  }
-  return out;
+  return sceneBound(impl_->scene);
 }
 
 RayStats RayScene::stats() const {

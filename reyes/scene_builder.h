@@ -15,8 +15,10 @@
 //  - Every invalid value is an error at its request (or at its parameter, for a parameter
 //    list) and leaves the state as it was; unsupported but harmless input is a warning.
 //  - One world per file: a second WorldBegin is an error and its contents are ignored.
-//  - Lights are recorded, not interpreted (Scene::lights). A light is on from its declaration
-//    to the end of the enclosing attribute block; Illuminate switches it per attribute block.
+//  - Lights are made when they are declared (Scene::lights, reyes/light_builder.h), so that
+//    their problems are reported at the request; area lights get their shapes when the ray-traced
+//    scene is built. A light is on from its declaration to the end of the enclosing attribute
+//    block; Illuminate switches it per attribute block.
 //    AreaLightSource makes the following surfaces of its attribute block its geometry.
 //  - Each primitive request gets the key Primitive::childKey(0, n) = mixBits(n + 1), n counting
 //    the geometric requests of the file from 0; those of a delayed archive derive from its key.

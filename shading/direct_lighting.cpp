@@ -100,6 +100,10 @@ class DirectLightingBatch {
           p.lights->sample(p.P, stratified1D(u, patternSeed(p.sampleSeed, Pattern::LightChoice)),
                            stratified2D(u, patternSeed(p.sampleSeed, Pattern::LightDirection)));
       if (!drawn.light || !(drawn.sample.pdf > 0) || drawn.sample.Li.isBlack()) continue;
+      // A point of an emitter may sample its own neighbourhood, which its rays pass over.
+      if (!p.isFibre() && drawn.sample.distance < p.selfDistance) continue;
+      // A point of an emitter may sample its own neighbourhood, which its rays pass over.
+      if (!p.isFibre() && drawn.sample.distance < p.selfDistance) continue;
       samples_.push_back({drawn.light, drawn.sample, perSample});
       directions_.push_back(drawn.sample.wi);
     }
@@ -145,12 +149,17 @@ class DirectLightingBatch {
           p.bsdf->sample(stratified1D(u, patternSeed(p.sampleSeed, Pattern::BsdfLobe)),
                          stratified2D(u, patternSeed(p.sampleSeed, Pattern::BsdfDirection)));
       if (!(s.pdf > 0) || s.value.isBlack()) continue;
-      const LightSet::Emission e = p.lights->emission(p.P, s.wi);
+      // The light is looked for where the shadow ray goes, past the point's own surface: a point
+      // of an emitter would otherwise find itself there, where its light samples cannot be.
+      Ray ray = spawnRay(p, s.wi, 0);
+      const float tMin = p.isFibre() ? 0.0f : ray.selfDistance;
+      const LightSet::Emission e = p.lights->emission(ray.origin, s.wi, tMin);
       if (!e.light || e.hit.Le.isBlack()) continue;
       const float weight = mis_ ? powerHeuristic(s.pdf, e.hit.pdf) : 1.0f;
       const Color c = s.value * e.hit.Le * (weight * perSample / s.pdf);
-      pending_.add(static_cast<uint32_t>(index), c,
-                   spawnRay(p, s.wi, e.hit.distance * kShadowRayReach, e.light->object()), stats_);
+      ray.tMax = e.hit.distance * kShadowRayReach;
+      ray.target = e.light->object();
+      pending_.add(static_cast<uint32_t>(index), c, ray, stats_);
     }
   }
 

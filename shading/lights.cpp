@@ -45,19 +45,6 @@ Vec2 clampSample(Vec2 u) {
   return {clamp(u.x), clamp(u.y)};
 }
 
-// Shirley and Chiu's concentric map of the square onto the unit disc: uniform, and it keeps
-// strata compact.
-Vec2 sampleConcentricDisk(Vec2 u) {
-  const float a = 2 * u.x - 1, b = 2 * u.y - 1;
-  if (a == 0 && b == 0) return {};
-  if (std::abs(a) > std::abs(b)) {
-    const float phi = (kPi / 4) * (b / a);
-    return {a * std::cos(phi), a * std::sin(phi)};
-  }
-  const float phi = kPi / 2 - (kPi / 4) * (a / b);
-  return {b * std::cos(phi), b * std::sin(phi)};
-}
-
 // ---- The orthogonal part of a transform ---------------------------------------------------
 
 using Matrix3 = std::array<std::array<double, 3>, 3>;
@@ -261,7 +248,7 @@ LightSample EnvironmentLight::sample(Vec3, Vec2 u) const {
   return {toWorld(w), texel.value, texel.pdf, kInfinity};
 }
 
-std::optional<LightHit> EnvironmentLight::hit(Vec3, Vec3 wi) const {
+std::optional<LightHit> EnvironmentLight::hit(Vec3, Vec3 wi, float) const {
   if (!isFinite(wi)) return std::nullopt;
   const Texel texel = lookup(toLight(wi));
   return LightHit{texel.value, texel.pdf, kInfinity};
@@ -391,7 +378,7 @@ uint32_t AreaLight::buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint3
   return index;
 }
 
-std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec3 wi,
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec3 wi, float tMin,
                                                                      float* t) const {
   const Vec3 inv{1 / wi.x, 1 / wi.y, 1 / wi.z};
   float nearest = kInfinity;
@@ -402,7 +389,7 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec
   while (top > 0) {
     const BvhNode& node = bvh_[stack[--top]];
     // Slab test; a NaN from 0 * infinity leaves the interval as it was, which is conservative.
-    float tNear = 0, tFar = nearest;
+    float tNear = tMin, tFar = nearest;
     for (int a = 0; a < 3; ++a) {
       const float o = a == 0 ? p.x : (a == 1 ? p.y : p.z);
       const float d = a == 0 ? inv.x : (a == 1 ? inv.y : inv.z);
@@ -434,7 +421,7 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec
       const float b2 = dot(wi, qv) * invDet;
       if (!(b2 >= 0 && b1 + b2 <= 1)) continue;
       const float tHit = dot(e2, qv) * invDet;
-      if (tHit > 0 && tHit < nearest) {
+      if (tHit > tMin && tHit > 0 && tHit < nearest) {
         nearest = tHit;
         found = k;
       }
@@ -445,7 +432,8 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectTriangles(Vec3 p, Vec
   return SurfacePoint{p + wi * nearest, normals_[found]};
 }
 
-std::optional<AreaLight::SurfacePoint> AreaLight::intersectSphere(Vec3 p, Vec3 wi, float* t) const {
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectSphere(Vec3 p, Vec3 wi, float tMin,
+                                                                  float* t) const {
   const float r = shape_.radius;
   const Vec3 oc = p - shape_.center;
   const float b = dot(oc, wi);
@@ -460,19 +448,21 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectSphere(Vec3 p, Vec3 w
   if (c > 0) {
     if (!(b < 0)) return std::nullopt;  // outside and moving away
     tHit = c / (-b + root);             // the near root, without cancellation
+    if (!(tHit > tMin)) tHit = root - b;
   } else {
     tHit = b > 0 ? -c / (b + root) : root - b;  // the far root
   }
-  if (!(tHit > 0) || !std::isfinite(tHit)) return std::nullopt;
+  if (!(tHit > 0) || !(tHit > tMin) || !std::isfinite(tHit)) return std::nullopt;
   *t = tHit;
   return SurfacePoint{p + wi * tHit, normalize(oc + wi * tHit)};
 }
 
-std::optional<AreaLight::SurfacePoint> AreaLight::intersectDisk(Vec3 p, Vec3 wi, float* t) const {
+std::optional<AreaLight::SurfacePoint> AreaLight::intersectDisk(Vec3 p, Vec3 wi, float tMin,
+                                                                float* t) const {
   const float denominator = dot(wi, shape_.normal);
   if (denominator == 0) return std::nullopt;
   const float tHit = dot(shape_.center - p, shape_.normal) / denominator;
-  if (!(tHit > 0) || !std::isfinite(tHit)) return std::nullopt;
+  if (!(tHit > 0) || !(tHit > tMin) || !std::isfinite(tHit)) return std::nullopt;
   const Vec3 q = p + wi * tHit;
   const Vec3 d = q - shape_.center;
   if (!(dot(d, d) <= shape_.radius * shape_.radius)) return std::nullopt;
@@ -480,14 +470,15 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectDisk(Vec3 p, Vec3 wi,
   return SurfacePoint{q, shape_.normal};
 }
 
-std::optional<AreaLight::SurfacePoint> AreaLight::intersect(Vec3 p, Vec3 wi, float* t) const {
+std::optional<AreaLight::SurfacePoint> AreaLight::intersect(Vec3 p, Vec3 wi, float tMin,
+                                                            float* t) const {
   switch (shape_.kind) {
     case AreaLightShape::Kind::Triangles:
-      return intersectTriangles(p, wi, t);
+      return intersectTriangles(p, wi, tMin, t);
     case AreaLightShape::Kind::Sphere:
-      return intersectSphere(p, wi, t);
+      return intersectSphere(p, wi, tMin, t);
     case AreaLightShape::Kind::Disk:
-      return intersectDisk(p, wi, t);
+      return intersectDisk(p, wi, tMin, t);
   }
   return std::nullopt;
 }
@@ -570,10 +561,10 @@ LightSample AreaLight::sample(Vec3 p, Vec2 u) const {
   return {};
 }
 
-std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi) const {
+std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
   if (area_ == 0 || !isFinite(p) || !isFinite(wi)) return std::nullopt;
   float t;
-  const std::optional<SurfacePoint> q = intersect(p, wi, &t);
+  const std::optional<SurfacePoint> q = intersect(p, wi, tMin, &t);
   if (!q) return std::nullopt;
   if (shape_.kind == AreaLightShape::Kind::Sphere && outsideSphere(p))
     return LightHit{radiance_, spherePdf(p), t};
@@ -631,13 +622,13 @@ float LightSet::probability(const Light* light) const {
   return selection_.discreteProbability(it->second);
 }
 
-LightSet::Emission LightSet::emission(Vec3 p, Vec3 wi) const {
+LightSet::Emission LightSet::emission(Vec3 p, Vec3 wi, float tMin) const {
   Emission nearest;
   float nearestDistance = kInfinity;
   for (size_t i = 0; i < lights_.size(); ++i) {
     const Light* light = lights_[i];
     if (light->isDelta() || light->isInfinite()) continue;
-    const std::optional<LightHit> hit = light->hit(p, wi);
+    const std::optional<LightHit> hit = light->hit(p, wi, tMin);
     if (!hit || !(hit->distance < nearestDistance)) continue;
     nearestDistance = hit->distance;
     nearest = {light, *hit};

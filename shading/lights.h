@@ -45,7 +45,10 @@ class Light {
   // `u` in [0, 1)^2.
   virtual LightSample sample(Vec3 p, Vec2 u) const = 0;
   // The light seen from p along the unit direction wi; nothing for delta lights or a miss.
-  virtual std::optional<LightHit> hit(Vec3 p, Vec3 wi) const = 0;
+  // Hits closer than tMin are passed over: a point on the light's own surface ignores its own
+  // neighbourhood, as its shadow rays do (Ray::selfDistance).
+  virtual std::optional<LightHit> hit(Vec3 p, Vec3 wi, float tMin) const = 0;
+  std::optional<LightHit> hit(Vec3 p, Vec3 wi) const { return hit(p, wi, 0.0f); }
   // Luminance of the emitted power, for choosing among lights. Distant and environment lights
   // count the power falling on a disc of the scene's radius (for the environment, the mean
   // over the disc's orientations), so that all lights compare on one scale.
@@ -62,7 +65,8 @@ class DistantLight final : public Light {
   DistantLight(Vec3 toLight, Color irradiance);
   bool isDelta() const override { return true; }
   LightSample sample(Vec3 p, Vec2 u) const override;
-  std::optional<LightHit> hit(Vec3, Vec3) const override { return std::nullopt; }
+  using Light::hit;
+  std::optional<LightHit> hit(Vec3, Vec3, float) const override { return std::nullopt; }
   float power(float sceneRadius) const override;
 
  private:
@@ -77,7 +81,8 @@ class PointLight final : public Light {
   PointLight(Vec3 position, Color intensity);
   bool isDelta() const override { return true; }
   LightSample sample(Vec3 p, Vec2 u) const override;
-  std::optional<LightHit> hit(Vec3, Vec3) const override { return std::nullopt; }
+  using Light::hit;
+  std::optional<LightHit> hit(Vec3, Vec3, float) const override { return std::nullopt; }
   float power(float sceneRadius) const override;
 
  private:
@@ -118,7 +123,8 @@ class EnvironmentLight final : public Light {
   bool isDelta() const override { return false; }
   bool isInfinite() const override { return true; }
   LightSample sample(Vec3 p, Vec2 u) const override;
-  std::optional<LightHit> hit(Vec3 p, Vec3 wi) const override;
+  using Light::hit;
+  std::optional<LightHit> hit(Vec3 p, Vec3 wi, float tMin) const override;
   float power(float sceneRadius) const override;
   // The radiance arriving along the world-space direction wi (toward the light; any length).
   Color radiance(Vec3 wi) const;
@@ -171,7 +177,8 @@ class AreaLight final : public Light {
   AreaLight(AreaLightShape shape, Color radiance, bool twoSided, uint32_t object);
   bool isDelta() const override { return false; }
   LightSample sample(Vec3 p, Vec2 u) const override;
-  std::optional<LightHit> hit(Vec3 p, Vec3 wi) const override;
+  using Light::hit;
+  std::optional<LightHit> hit(Vec3 p, Vec3 wi, float tMin) const override;
   float power(float sceneRadius) const override;
   uint32_t object() const override { return object_; }
   // The radiance leaving a point of the shape with normal n toward direction w.
@@ -190,10 +197,10 @@ class AreaLight final : public Light {
   void buildTriangles();
   uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
                     const std::vector<Vec3>& centroids, const std::vector<Vec3>& vertices);
-  std::optional<SurfacePoint> intersect(Vec3 p, Vec3 wi, float* t) const;
-  std::optional<SurfacePoint> intersectTriangles(Vec3 p, Vec3 wi, float* t) const;
-  std::optional<SurfacePoint> intersectSphere(Vec3 p, Vec3 wi, float* t) const;
-  std::optional<SurfacePoint> intersectDisk(Vec3 p, Vec3 wi, float* t) const;
+  std::optional<SurfacePoint> intersect(Vec3 p, Vec3 wi, float tMin, float* t) const;
+  std::optional<SurfacePoint> intersectTriangles(Vec3 p, Vec3 wi, float tMin, float* t) const;
+  std::optional<SurfacePoint> intersectSphere(Vec3 p, Vec3 wi, float tMin, float* t) const;
+  std::optional<SurfacePoint> intersectDisk(Vec3 p, Vec3 wi, float tMin, float* t) const;
   LightSample sampleSphere(Vec3 p, Vec2 u) const;
   LightSample fromSurfacePoint(Vec3 p, const SurfacePoint& q) const;
   float solidAnglePdf(float distance, Vec3 wi, Vec3 n) const;
@@ -230,7 +237,8 @@ class LightSet {
   Choice choose(float u) const;
   float probability(const Light* light) const;
 
-  // The nearest area light or, with none in the way, the environment, seen from p along wi:
+  // The nearest area light past tMin or, with none in the way, the environment, seen from p
+  // along wi:
   // its radiance, distance and the density with which light sampling (choice times the light's
   // own density) would have drawn wi. The light is returned so that a shadow ray can target it.
   // With several environment (isInfinite) lights, the radiance is their sum and the density the
@@ -240,7 +248,7 @@ class LightSet {
     const Light* light = nullptr;
     LightHit hit;
   };
-  Emission emission(Vec3 p, Vec3 wi) const;
+  Emission emission(Vec3 p, Vec3 wi, float tMin = 0) const;
 
   // A light chosen with `uChoice` and a sample of it with `u`, whose pdf includes the choice
   // probability (for a delta light: the probability alone), the pair MIS compares with

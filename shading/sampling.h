@@ -14,21 +14,24 @@ inline Vec3 sampleUniformSphere(Vec2 u) {
 }
 inline constexpr float kUniformSpherePdf = 1.0f / (4.0f * kPi);
 
-// Cosine-weighted direction about +x (Malley's method on a concentric disc); density
-// cos(theta) / pi.
-inline Vec3 sampleCosineHemisphereX(Vec2 u) {
-  const float a = 2.0f * u.x - 1.0f, b = 2.0f * u.y - 1.0f;
-  if (a == 0 && b == 0) return {1, 0, 0};
-  float r, phi;
+// Shirley and Chiu's concentric map of the square onto the unit disc: uniform, and it keeps
+// strata compact.
+inline Vec2 sampleConcentricDisk(Vec2 u) {
+  const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+  if (a == 0 && b == 0) return {};
   if (std::abs(a) > std::abs(b)) {
-    r = a;
-    phi = (kPi / 4) * (b / a);
-  } else {
-    r = b;
-    phi = kPi / 2 - (kPi / 4) * (a / b);
+    const float phi = (kPi / 4) * (b / a);
+    return {a * std::cos(phi), a * std::sin(phi)};
   }
-  const float y = r * std::cos(phi), z = r * std::sin(phi);
-  return {safeSqrt(1.0f - y * y - z * z), y, z};
+  const float phi = kPi / 2 - (kPi / 4) * (a / b);
+  return {b * std::cos(phi), b * std::sin(phi)};
+}
+
+// Cosine-weighted direction about +x (Malley's method: the disc lifted onto the hemisphere);
+// density cos(theta) / pi.
+inline Vec3 sampleCosineHemisphereX(Vec2 u) {
+  const Vec2 d = sampleConcentricDisk(u);
+  return {safeSqrt(1.0f - d.x * d.x - d.y * d.y), d.x, d.y};
 }
 
 // Power heuristic (beta = 2) weight of a sample drawn with density pdfA, when pdfB is the

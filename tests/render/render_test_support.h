@@ -81,6 +81,14 @@ inline std::string quoted(const std::string& s) {
   return out + "'";
 }
 
+// `rib` with its Format line replaced, to keep the renders small.
+inline std::string withFormat(std::string rib, const std::string& format) {
+  const size_t at = rib.find("\nFormat ");
+  REQUIRE(at != std::string::npos);
+  const size_t end = rib.find('\n', at + 1);
+  return rib.replace(at + 1, end - at - 1, format);
+}
+
 struct RunResult {
   int status = -1;  // exit status, -1 if killed by a signal
   std::string out, err;

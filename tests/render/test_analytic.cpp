@@ -1,6 +1,6 @@
-// Analytic scenes under the built-in headlight (reyes/grid_shading.h): a distant light at the
-// eye with irradiance pi on a surface facing it. A matte surface shows Kd*Cs*cos(N, view); a
-// constant surface shows Cs; a strand's alpha integrates to its projected area. No references.
+// Analytic scenes with known pictures: a matte sphere lit from the eye, constant surfaces, the
+// coverage of strands and surfaces. No references. (tests/render/test_lighting.cpp checks the
+// lights themselves.)
 #include <cmath>
 #include <string>
 
@@ -13,12 +13,19 @@ using rtest::renderRib;
 const float kKd = 0.8f;
 const float kCs[3] = {0.5f, 0.25f, 1.0f};
 
+// A distant light at the eye with irradiance pi, declared where world space is camera space:
+// it stands in for the headlight these tests were written against. A matte surface facing it
+// shows Kd*Cs*cos(N, -z), exactly Kd*Cs where it faces the eye.
+const char* kLightFromTheEye =
+    "LightSource \"distantlight\" 1 \"point from\" [0 0 0] \"point to\" [0 0 1] "
+    "\"float intensity\" [3.14159265]\n";
+
 // 65x65 so that the centre of pixel (32, 32) is the centre of the screen.
 std::string sphereScene(const std::string& projection, float radius, float distance,
                         const std::string& shadingRate = "1") {
-  return "version 3.04\nFormat 65 65 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
-         "ShadingRate " + shadingRate + "\nProjection " + projection +
-         "\nScreenWindow -1 1 -1 1\nWorldBegin\nTranslate 0 0 " + std::to_string(distance) +
+  return "version 3.04\nFormat 65 65 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nShadingRate " +
+         shadingRate + "\nProjection " + projection + "\nScreenWindow -1 1 -1 1\nWorldBegin\n" +
+         kLightFromTheEye + "Translate 0 0 " + std::to_string(distance) +
          "\nColor [0.5 0.25 1]\nSurface \"matte\" \"float Kd\" [0.8]\nSphere " +
          std::to_string(radius) + " " + std::to_string(-radius) + " " + std::to_string(radius) +
          " 360\nWorldEnd\n";
@@ -59,7 +66,7 @@ void checkBackground(const reyes::Pixel& p) {
 
 }  // namespace
 
-TEST_CASE("orthographic matte sphere under the headlight is Kd*Cs*cos", "[render][analytic]") {
+TEST_CASE("orthographic matte sphere lit from the eye is Kd*Cs*cos", "[render][analytic]") {
   const float radius = 0.8f;  // screen units; 2/65 per pixel
   const auto r = renderRib(sphereScene("\"orthographic\"", radius, 5));
   REQUIRE(r.errors == 0);
@@ -114,6 +121,7 @@ TEST_CASE("opaque matte sphere has no cracks", "[render][analytic]") {
 }
 
 TEST_CASE("perspective matte sphere: centre pixel is Kd*Cs", "[render][analytic]") {
+  // The light shines along +z; at the centre pixel the sphere faces it and the eye.
   const auto r = renderRib(sphereScene("\"perspective\" \"fov\" [30]", 1, 6));
   REQUIRE(r.errors == 0);
   INFO(r.messages);

@@ -11,9 +11,13 @@ using rtest::quoted;
 using rtest::runRender;
 using rtest::TempDir;
 
+// A matte sphere and a strand below it, lit from the eye by a distant light of irradiance pi
+// (declared while world space is camera space).
 const char* kGoodScene =
     "version 3.04\nFormat 64 64 1\nPixelSamples 2 2\nPixelFilter \"box\" 1 1\nShadingRate 1\n"
     "Projection \"orthographic\"\nDisplay \"display.exr\" \"file\" \"rgba\"\nWorldBegin\n"
+    "LightSource \"distantlight\" 1 \"point from\" [0 0 0] \"point to\" [0 0 1]"
+    " \"float intensity\" [3.14159265]\n"
     "Translate 0 0 5\nColor [0.5 0.25 1]\nSurface \"matte\" \"float Kd\" [0.8]\n"
     "Sphere 0.8 -0.8 0.8 360\n"
     "Surface \"hair\"\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [-1 -0.9 -1  1 -0.9 -1]"
@@ -48,7 +52,8 @@ TEST_CASE("render: a good scene exits 0 and writes a valid EXR", "[render][cli]"
   CHECK(image.spec.nchannels == 5);  // R G B A Z
   CHECK(image.spec.format == OIIO::TypeDesc::FLOAT);
   for (const float v : image.pixels) CHECK(std::isfinite(v));
-  // Centre pixel: the sphere's front, Kd*Cs with the box filter and a 1-pixel-wide sample span.
+  // Centre pixel: the sphere's front, facing the light: Kd*Cs with the box filter and a
+  // 1-pixel-wide sample span.
   const size_t centre = (32 * 64 + 32) * 5;
   CHECK(image.pixels[centre + 3] == Approx(1.0f));
   CHECK(image.pixels[centre + 2] == Approx(0.8f).epsilon(0.02));

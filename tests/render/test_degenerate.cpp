@@ -78,6 +78,33 @@ TEST_CASE("degenerate strands render without non-finite pixels", "[render][degen
   }
 }
 
+TEST_CASE("degenerate strands under every kind of light, with bounces, stay finite",
+          "[render][degenerate][lighting]") {
+  // The strands above, a tiny matte sphere and a tiny, bright emitting sphere, lit by an
+  // environment, a distant light, a point light on the huge strand and the emitter, with two
+  // indirect bounces. (NaN and overflowing points never get this far: the scene builder refuses
+  // them, see "points that overflow after the transform" below.)
+  std::string header = kHeader;
+  header.insert(header.find("WorldBegin"), "Option \"shading\" \"integer maxdepth\" [3]\n");
+  const std::string lights =
+      "LightSource \"envlight\" 1 \"float intensity\" [0.5]\n"
+      "LightSource \"distantlight\" 2 \"point from\" [1 1 0] \"point to\" [0 0 5]\n"
+      "LightSource \"pointlight\" 3 \"point from\" [0 0 5] \"float intensity\" [2]\n"
+      "AttributeBegin\n  AreaLightSource \"arealight\" 4 \"float intensity\" [1e6]\n"
+      "  Translate 0.2 0.2 5\n  Sphere 1e-6 -1e-6 1e-6 360\nAttributeEnd\nIlluminate 4 1\n"
+      "AttributeBegin\n  Surface \"matte\"\n  Translate -0.2 0.2 5\n  Sphere 1e-7 -1e-7 1e-7 360\n"
+      "AttributeEnd\n";
+  const auto r = rtest::renderRib(header + lights + kDegenerate, {}, "degen_lit.rib");
+  INFO(r.messages);
+  REQUIRE(r.errors == 0);
+  REQUIRE(r.image.width() == 64);
+  checkImage(r.image);
+  CHECK(r.stats.shading.lighting.shadowRays > 0);
+  CHECK(r.stats.shading.lighting.indirectRays > 0);
+  CHECK(r.stats.shading.nonfiniteResults == 0);
+  CHECK(r.stats.shading.lighting.nonfiniteSamples == 0);
+}
+
 TEST_CASE("degenerate strands: --stats reports nonfinite_samples", "[render][degenerate][cli]") {
   rtest::TempDir dir;
   const std::string scene = dir.file("degen.rib"), out = dir.file("degen.exr"),
@@ -168,8 +195,8 @@ TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
 //   WorldBegin  Surface "matte"
 //   Curves "linear" [2] "nonperiodic" "P" [0 -0.5 3  0 0.5 3] "constantwidth" [0.1]  WorldEnd
 // Same with "N" given. Surface "hair" and "constant" on the same strand work. Expected: exit 0
-// and a finite image (matte: Kd*Cs*cos under the headlight). Run in a subprocess so the crash
-// could not take the test executable down.
+// and a finite image (matte: then Kd*Cs*cos under the built-in headlight). Run in a subprocess so
+// the crash could not take the test executable down.
 TEST_CASE("matte and default-surface curves render without crashing",
           "[render][degenerate][cli]") {
   const std::string head =

@@ -1,18 +1,11 @@
 // Fixed seed: bit-identical pixels (colour, alpha and depth) twice and for 1 vs 2 threads
-// (interface.md §3). Pixels are compared, not files: EXRs carry their render time.
+// (interface.md §3), lighting and indirect bounces included. Pixels are compared, not files:
+// EXRs carry their render time.
 #include <string>
 
 #include "render_test_support.h"
 
 namespace {
-
-// `rib` with its Format line replaced, to keep the renders small.
-std::string withFormat(std::string rib, const std::string& format) {
-  const size_t at = rib.find("\nFormat ");
-  REQUIRE(at != std::string::npos);
-  const size_t end = rib.find('\n', at + 1);
-  return rib.replace(at + 1, end - at - 1, format);
-}
 
 reyes::OptionOverrides threadsAndSeed(int threads, uint64_t seed) {
   return [=](reyes::Camera&, reyes::RenderOptions& o) {
@@ -51,7 +44,7 @@ TEST_CASE("hairgen hair: same seed, 1 and 2 threads, bit-identical", "[render][d
   const auto gen = rtest::run(HAIRGEN_PATH,
                               "--strands 300 --segments 16 --seed 3 -o " + rtest::quoted(rib), dir);
   REQUIRE(gen.status == 0);
-  const std::string text = withFormat(rtest::readText(rib), "Format 200 120 1");
+  const std::string text = rtest::withFormat(rtest::readText(rib), "Format 200 120 1");
   checkDeterministic(text, rib, 0);
   checkDeterministic(text, rib, 12345);
 }
@@ -59,7 +52,7 @@ TEST_CASE("hairgen hair: same seed, 1 and 2 threads, bit-identical", "[render][d
 TEST_CASE("hairball example at low resolution: 1 and 2 threads bit-identical",
           "[render][determinism]") {
   const std::string path = std::string(EXAMPLES_DIR) + "/hairball.rib";
-  const std::string text = withFormat(rtest::readText(path), "Format 128 72 1");
+  const std::string text = rtest::withFormat(rtest::readText(path), "Format 128 72 1");
   checkDeterministic(text, path, 7);
 }
 
@@ -70,7 +63,7 @@ TEST_CASE("different seeds give different images", "[render][determinism]") {
   const std::string rib = dir.file("hair.rib");
   REQUIRE(rtest::run(HAIRGEN_PATH, "--strands 200 --seed 1 -o " + rtest::quoted(rib), dir).status ==
           0);
-  const std::string text = withFormat(rtest::readText(rib), "Format 160 90 1");
+  const std::string text = rtest::withFormat(rtest::readText(rib), "Format 160 90 1");
   const auto a = rtest::renderRib(text, threadsAndSeed(2, 1), rib);
   const auto b = rtest::renderRib(text, threadsAndSeed(2, 2), rib);
   REQUIRE(a.errors == 0);
@@ -83,7 +76,7 @@ TEST_CASE("render CLI: --threads 1 and 2 with the same --seed write identical pi
   const std::string rib = dir.file("hair.rib");
   REQUIRE(rtest::run(HAIRGEN_PATH, "--strands 200 --seed 4 -o " + rtest::quoted(rib), dir).status ==
           0);
-  rtest::writeText(rib, withFormat(rtest::readText(rib), "Format 160 90 1"));
+  rtest::writeText(rib, rtest::withFormat(rtest::readText(rib), "Format 160 90 1"));
   const std::string a = dir.file("a.exr"), b = dir.file("b.exr");
   REQUIRE(rtest::runRender("-q --threads 1 --seed 9 -o " + rtest::quoted(a) + " " + rtest::quoted(rib),
                            dir).status == 0);
@@ -95,4 +88,32 @@ TEST_CASE("render CLI: --threads 1 and 2 with the same --seed write identical pi
   CHECK(ia.spec.nchannels == ib.spec.nchannels);
   REQUIRE(ia.pixels.size() == ib.pixels.size());
   CHECK(std::memcmp(ia.pixels.data(), ib.pixels.data(), ia.pixels.size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("lit hair with shadows, an area light and indirect bounces: bit-identical",
+          "[render][determinism][lighting]") {
+  // hairgen's hair and sphere under its environment and two distant lights, with a square area
+  // light added above: shadow rays through the hair, MIS on two kinds of light, and two indirect
+  // bounces (maxdepth 3) whose paths are traced in batches by whichever thread shades the grid.
+  rtest::TempDir dir;
+  const std::string rib = dir.file("hair.rib");
+  REQUIRE(
+      rtest::run(HAIRGEN_PATH, "--strands 200 --segments 8 --seed 6 -o " + rtest::quoted(rib), dir)
+          .status == 0);
+  std::string text = rtest::withFormat(rtest::readText(rib), "Format 96 54 1");
+  const size_t world = text.find("WorldBegin\n");
+  REQUIRE(world != std::string::npos);
+  text.insert(world + 11,
+              "AttributeBegin\n  AreaLightSource \"arealight\" 9 \"float intensity\" [4] "
+              "\"integer twosided\" [1]\n  Polygon \"P\" [-1 3 -1  1 3 -1  1 3 1  -1 3 1]\n"
+              "AttributeEnd\nIlluminate 9 1\n");
+  text.insert(world, "Option \"shading\" \"integer maxdepth\" [3] \"integer samples\" [4]\n");
+  checkDeterministic(text, rib, 21);
+
+  const auto a = rtest::renderRib(text, threadsAndSeed(2, 21), rib);
+  const auto b = rtest::renderRib(text, threadsAndSeed(2, 22), rib);
+  REQUIRE(a.errors == 0);
+  CHECK(a.stats.shading.lighting.indirectRays > 0);
+  CHECK(a.stats.shading.lighting.shadowRays > 0);
+  CHECK(rtest::differingPixels(a.image, b.image) > 0);
 }

@@ -5,9 +5,7 @@
 // `oiiotool REF.exr --ch R,G,B --resize 256x256 -o /tmp/ref.png`), from the repository root:
 //   for s in matte_sphere hair_strands transparent_hair; do
 //     build/bin/render -q -o tests/render/references/$s.exr tests/render/scenes/$s.rib; done
-// The references were made with the uncommitted renderer of 2026-12-13 (default seed 0) and
-// checked by eye: a purple shaded sphere, five bright curved strands, red over a white-blue hair
-// over green.
+// and say in tests/render/references/README.md which references changed and why.
 #include <string>
 
 #include "reyes/image_output.h"
@@ -45,7 +43,7 @@ TEST_CASE("regression: perspective matte sphere", "[render][regression]") {
   checkAgainstReference("matte_sphere");
 }
 
-TEST_CASE("regression: hair strands under the headlight", "[render][regression]") {
+TEST_CASE("regression: hair strands lit from the eye", "[render][regression]") {
   checkAgainstReference("hair_strands");
 }
 
