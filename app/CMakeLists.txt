@@ -47,3 +47,9 @@ add_dependencies(bench_reyes render hairgen)
 find_package(embree 3 CONFIG REQUIRED)
 add_executable(bench_shadow_rays bench_shadow_rays.cpp)
 target_link_libraries(bench_shadow_rays PRIVATE reyes hair_generator embree)
+
+# bench_lighting: ISHair against uniform BSDF sampling on app/examples/lighting, in process.
+add_executable(bench_lighting bench_lighting.cpp)
+target_link_libraries(bench_lighting PRIVATE reyes hair_lookdev app_common)
+target_compile_definitions(bench_lighting
+  PRIVATE HAIRREYES_LIGHTING_SCENES="${PROJECT_SOURCE_DIR}/app/examples/lighting")
