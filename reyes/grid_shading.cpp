@@ -1,22 +1,19 @@
 #include "reyes/grid_shading.h"
 
-#include <chrono>
 #include <vector>
 
 #include "hair/hair_fibre_bsdf.h"
 #include "reyes/hit_shading.h"
 #include "shading/lambertian.h"
 #include "shading/path_tracing.h"
+#include "shading/timing.h"
 
 namespace reyes {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using shading::Clock;
+using shading::secondsSince;
 using shading::ShadingPoint;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The normal a matte shader sees: the surface normal, or for a curve the ribbon's.
 Vec3 matteNormal(const ShadingGrid& g, size_t i) {

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -16,15 +15,13 @@
 
 #include "reyes/hider.h"
 #include "reyes/pixel_filter.h"
+#include "shading/timing.h"
 
 namespace reyes {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using shading::Clock;
+using shading::secondsSince;
 
 // An inclusive rectangle of bucket indices.
 struct BucketRect {

@@ -1,21 +1,15 @@
 #include "shading/direct_lighting.h"
 
 #include <algorithm>
-#include <chrono>
 #include <vector>
 
 #include "shading/lights.h"
 #include "shading/low_discrepancy.h"
 #include "shading/sampling.h"
+#include "shading/timing.h"
 
 namespace shading {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Seeds of a point's sample patterns, one per use.
 enum class Pattern : uint64_t { LightChoice = 1, LightDirection, BsdfLobe, BsdfDirection };

@@ -1,19 +1,13 @@
 #include "shading/path_tracing.h"
 
 #include <algorithm>
-#include <chrono>
 #include <vector>
 
 #include "shading/low_discrepancy.h"
+#include "shading/timing.h"
 
 namespace shading {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 enum class PathPattern : uint64_t { Lobe = 11, Direction, Roulette };
 
