@@ -195,7 +195,7 @@ TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
 //   WorldBegin  Surface "matte"
 //   Curves "linear" [2] "nonperiodic" "P" [0 -0.5 3  0 0.5 3] "constantwidth" [0.1]  WorldEnd
 // Same with "N" given. Surface "hair" and "constant" on the same strand work. Expected: exit 0
-// and a finite image (matte: then Kd*Cs*cos under the built-in headlight). Run in a subprocess so
+// and a finite image (the scene has no light, so the matte strand is black). Run in a subprocess so
 // the crash could not take the test executable down.
 TEST_CASE("matte and default-surface curves render without crashing",
           "[render][degenerate][cli]") {
