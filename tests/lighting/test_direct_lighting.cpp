@@ -56,6 +56,18 @@ ShadingPoint surfacePoint(const shading::Bsdf& bsdf, const shading::LightSet& li
   return p;
 }
 
+// A point on a fibre of width 0.01 seen from wo.
+ShadingPoint fibrePoint(const shading::Bsdf& bsdf, Vec3 tangent, Vec3 wo,
+                        const shading::LightSet& lights) {
+  ShadingPoint p;
+  p.tangent = tangent;
+  p.width = 0.01f;
+  p.wo = wo;
+  p.bsdf = &bsdf;
+  p.lights = &lights;
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("A matte surface in a constant environment reflects Kd L with every estimator",
@@ -107,12 +119,7 @@ TEST_CASE("A strand in a constant environment shows its directional albedo",
     const Vec3 wo = shading::normalize(Vec3{0.2f, 0.5f, -1});
     const hair::HairFibreBsdf fibre(material, tangent, wo, Color(0.6f, 0.4f, 0.2f), 7);
     const double albedo = shading::luminance(app::directionalAlbedo(material, fibre.point()));
-    ShadingPoint p;
-    p.tangent = tangent;
-    p.width = 0.01f;
-    p.wo = wo;
-    p.bsdf = &fibre;
-    p.lights = &lights;
+    const ShadingPoint p = fibrePoint(fibre, tangent, wo, lights);
     for (LightingStrategy strategy : kStrategies) {
       INFO(name(strategy) << ", " << name(sampling) << ", albedo " << albedo);
       shading::LightingStats stats;
@@ -136,12 +143,7 @@ TEST_CASE("A strand under a distant light shows E S(wi, wo) cos(theta_i) exactly
   const Vec3 wo{0, 0, -1};
   const hair::HairFibreBsdf fibre(material, tangent, wo, Color(0.6f, 0.4f, 0.2f), 3);
   const Color expected = fibre.eval(toLight).value * Color(3.0f, 2.0f, 1.0f);
-  ShadingPoint p;
-  p.tangent = tangent;
-  p.width = 0.01f;
-  p.wo = wo;
-  p.bsdf = &fibre;
-  p.lights = &lights;
+  const ShadingPoint p = fibrePoint(fibre, tangent, wo, lights);
   for (LightingStrategy strategy : kStrategies) {
     INFO(name(strategy));
     std::vector<Color> radiance(1);
@@ -186,11 +188,7 @@ TEST_CASE("A point's lighting does not depend on the points it is batched with",
   for (int i = 0; i < 64; ++i) {
     const Vec3 tangent = shading::normalize(Vec3{std::sin(0.1f * i), 1, 0.3f});
     fibres.emplace_back(material, tangent, Vec3{0, 0, -1}, Color(0.5f), i);
-    points[i].tangent = tangent;
-    points[i].width = 0.01f;
-    points[i].wo = {0, 0, -1};
-    points[i].bsdf = &fibres.back();
-    points[i].lights = &lights;
+    points[i] = fibrePoint(fibres.back(), tangent, {0, 0, -1}, lights);
     points[i].sampleSeed = 77 + i;
   }
   shading::LightingStats stats;
