@@ -531,10 +531,13 @@ std::string mseText(const Series& s) {
 // seeds): on a machine shared with other jobs they are steadier than wall time, which is
 // printed beside them.
 struct Figures {
-  double in, i4n, un, u4n;                  // mean MSE: ISHair and uniform at N and 4N
-  double tin, ti4n, tun, tu4n;              // CPU seconds
-  double tabulatedN;                        // mean MSE of the yardstick at N, 0 if not run
-  double ratio() const { return un / in; }  // at equal samples N
+  double in, i4n, un, u4n;      // mean MSE: ISHair and uniform at N and 4N
+  double tin, ti4n, tun, tu4n;  // CPU seconds
+  double tabulatedN;            // mean MSE of the yardstick at N, 0 if not run
+  // Relative standard error of ratio(), from the spread of both MSEs over the seeds: the MSE of
+  // one render is dominated by its rarest bright samples, so few seeds leave ratios uncertain.
+  double ratioError;
+  double ratio() const { return un / in; }                       // at equal samples N
   double ratio4N() const { return i4n > 0 ? u4n / i4n : 0; }     // at equal samples 4N
   double versusUniform4N() const { return u4n / in; }            // >= 1: ISHair(N) as good
   double efficiency() const { return (un * tun) / (in * tin); }  // 1/(MSE t) ISHair / uniform
@@ -542,6 +545,12 @@ struct Figures {
   double fallI() const { return in / i4n; }  // MSE(N) / MSE(4N)
   double fallU() const { return un / u4n; }
 };
+
+// Relative standard error of the mean of a series.
+double relativeError(const std::vector<double>& v) {
+  const Spread s = spread(v);
+  return s.mean > 0 ? s.sd / (s.mean * std::sqrt(double(v.size()))) : 0;
+}
 
 Figures figures(const SetupResult& r) {
   return {spread(r.importanceN.mse).mean,
@@ -552,7 +561,8 @@ Figures figures(const SetupResult& r) {
           median(r.importance4N.cpuSeconds),
           median(r.uniformN.cpuSeconds),
           median(r.uniform4N.cpuSeconds),
-          r.hasYardstick() ? spread(r.tabulatedN.mse).mean : 0.0};
+          r.hasYardstick() ? spread(r.tabulatedN.mse).mean : 0.0,
+          std::hypot(relativeError(r.importanceN.mse), relativeError(r.uniformN.mse))};
 }
 
 bool hasFourTimesTarget(const SetupResult& r) {
@@ -609,8 +619,10 @@ void printSetup(const SetupResult& r, const Settings& settings) {
   line("uniform", n, r.uniformN, r.varianceImportance);
   line("uniform", 4 * n, r.uniform4N, r.varianceImportance);
   if (r.hasYardstick()) line("tabul.", n, r.tabulatedN, r.varianceUniform);
-  std::printf("   MSE uniform/ISHair at equal samples: %.2f at N, %.2f at 4N\n", f.ratio(),
-              f.ratio4N());
+  std::printf(
+      "   MSE uniform/ISHair at equal samples: %.2f at N (+-%.0f%%, standard error over the "
+      "seeds), %.2f at 4N\n",
+      f.ratio(), 100 * f.ratioError, f.ratio4N());
   std::printf(
       "   uniform(4N)/ISHair(N) MSE: %.2f (>= 1: ISHair with N at least as good as "
       "uniform with 4N)\n",
@@ -743,23 +755,23 @@ int run(const std::vector<std::string>& args) {
 
   std::printf("\n== summary (N = %d; MSE means over %d seeds; time ratios of CPU seconds)\n",
               settings.samples, settings.seeds);
-  std::printf("%-8s %5s %-8s %11s %11s %8s %11s %9s %10s %8s %8s %8s %11s\n", "setup", "depth",
-              "strategy", "MSE ISHair", "MSE unif", "U/I", "U(4N)/I(N)", "time I/U", "effic I/U",
-              "1/N I", "1/N U", "U/T", "U(4N)/T(N)");
+  std::printf("%-8s %5s %-8s %11s %11s %8s %5s %11s %9s %10s %8s %8s %8s %11s\n", "setup", "depth",
+              "strategy", "MSE ISHair", "MSE unif", "U/I", "+-", "U(4N)/I(N)", "time I/U",
+              "effic I/U", "1/N I", "1/N U", "U/T", "U(4N)/T(N)");
   for (const SetupResult& r : results) {
     const Figures f = figures(r);
-    std::printf("%-8s %5d %-8s %11.3e %11.3e %8.2f %11.2f %9.2f %10.2f %8.2f %8.2f",
+    std::printf("%-8s %5d %-8s %11.3e %11.3e %8.2f %4.0f%% %11.2f %9.2f %10.2f %8.2f %8.2f",
                 std::string(r.setup->name).c_str(), r.maxDepth, r.strategy.c_str(), f.in, f.un,
-                f.ratio(), f.versusUniform4N(), f.tin / f.tun, f.efficiency(), f.fallI(),
-                f.fallU());
+                f.ratio(), 100 * f.ratioError, f.versusUniform4N(), f.tin / f.tun, f.efficiency(),
+                f.fallI(), f.fallU());
     if (r.hasYardstick())
       std::printf(" %8.2f %11.2f\n", f.un / f.tabulatedN, f.u4n / f.tabulatedN);
     else
       std::printf(" %8s %11s\n", "-", "-");
   }
   std::printf(
-      "T: the tabulated yardstick, samples in proportion to f cos: what perfect BSDF sampling "
-      "would give\n");
+      "+-: relative standard error of U/I over the seeds. T: the tabulated yardstick, samples "
+      "in proportion to f cos: what perfect BSDF sampling would give\n");
   std::printf("\nacceptance targets (issue):\n");
   bool fourAll = true, beatAll = true, effAll = true;
   std::string fourSetups;

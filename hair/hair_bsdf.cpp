@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shading/quadrature.h"
 #include "shading/rng.h"
 #include "shading/sampling.h"
 
@@ -23,14 +24,21 @@ constexpr float kMaxTheta = 0.5f * kPi - kPoleDistance;
 // corresponds to theta_d within 0.57 degrees of 90.
 constexpr float kMinCos2ThetaD = 1e-4f;
 const float kSqrtTwoPi = std::sqrt(2.0f * kPi);
+const float kSqrtTwo = std::sqrt(2.0f);
 
 constexpr int kR = 0, kTT = 1, kTRT = 2, kG = 3, kD = 4;
 
 // The longitudinal lobe a lobe samples with: the glint shares TRT's.
-constexpr int longitudinalOf(int lobe) { return lobe == kG ? kTRT : lobe; }
+constexpr int longitudinalOf(int lobe) {
+  return lobe == kG ? kTRT : lobe;
+}
 
-float gaussian(float width, float x) { return std::exp(-x * x / (2 * width * width)); }
-float unitCauchy(float width, float x) { return width * width / (x * x + width * width); }
+float gaussian(float width, float x) {
+  return std::exp(-x * x / (2 * width * width));
+}
+float unitCauchy(float width, float x) {
+  return width * width / (x * x + width * width);
+}
 
 // Density of x - x0 = width tan(t), t uniform in [b, b + range].
 float truncatedCauchyPdf(float width, LongitudinalRange r, float x) {
@@ -95,16 +103,46 @@ float sampleCosSquaredTheta(float u) {
   return theta;
 }
 
+// The longitudinal factor of a lobe's directional albedo at the view thetaO: the integral over
+// theta_i of its shape M(theta_h) cos^2(theta_i) / cos^2(theta_d) (one cosine is the projected
+// solid angle, the other the dw = cos(theta) dtheta dphi). Integrated in the truncated-Cauchy
+// variable t of the sampler (theta_h - alpha = beta tan t), where even a narrow Gaussian is a
+// smooth function, with a Gauss-Legendre rule on [0, 1].
+double longitudinalAlbedoAt(double alpha, double beta, bool gaussianShape, double thetaO,
+                            const std::vector<shading::QuadratureNode>& rule) {
+  const double hLo = 0.5 * (thetaO - 0.5 * kPi), hHi = 0.5 * (thetaO + 0.5 * kPi);
+  const double b = std::atan((hLo - alpha) / beta), range = std::atan((hHi - alpha) / beta) - b;
+  double sum = 0;
+  for (const shading::QuadratureNode& node : rule) {
+    const double tanT = std::tan(b + node.x * range);
+    const double secant2 = 1 + tanT * tanT;
+    // the shape times d theta_h / dt = beta sec^2 t
+    const double shapeDh = beta * (gaussianShape ? std::exp(-0.5 * tanT * tanT) * secant2 : 1);
+    const double thetaH = alpha + beta * tanT;
+    // cos(theta_i) / cos(theta_d) stays below 2, so unlike f this needs no limit on theta_d.
+    const double cosThetaI = std::cos(2 * thetaH - thetaO), cosThetaD = std::cos(thetaO - thetaH);
+    // d theta_i = 2 d theta_h
+    sum += node.weight * range * shapeDh * 2 * cosThetaI * cosThetaI / (cosThetaD * cosThetaD);
+  }
+  return sum;
+}
+
 }  // namespace
 
 const char* lobeName(HairLobe lobe) {
   switch (lobe) {
-    case HairLobe::R: return "R";
-    case HairLobe::TT: return "TT";
-    case HairLobe::TRT: return "TRT";
-    case HairLobe::Glint: return "G";
-    case HairLobe::Diffuse: return "D";
-    case HairLobe::Uniform: return "U";
+    case HairLobe::R:
+      return "R";
+    case HairLobe::TT:
+      return "TT";
+    case HairLobe::TRT:
+      return "TRT";
+    case HairLobe::Glint:
+      return "G";
+    case HairLobe::Diffuse:
+      return "D";
+    case HairLobe::Uniform:
+      return "U";
   }
   return "?";
 }
@@ -119,22 +157,45 @@ HairBsdf::HairBsdf(const HairParameters& params, BsdfSampling sampling)
     : params_(params), sampling_(sampling) {
   sanitizeHairParameters(params_);
   const HairParameters& p = params_;
-  longitudinal_[kR] = {radians(p.alphaR), radians(p.betaR)};
-  longitudinal_[kTT] = {radians(p.resolvedAlphaTT()), radians(p.resolvedBetaTT())};
-  longitudinal_[kTRT] = {radians(p.resolvedAlphaTRT()), radians(p.resolvedBetaTRT())};
+  const bool gaussianShape = p.lobeShape == LobeShape::Gaussian;
+  const auto longitudinal = [&](float alphaDegrees, float betaDegrees) {
+    const float beta = radians(betaDegrees);
+    return Longitudinal{radians(alphaDegrees), beta, gaussianShape ? beta / kSqrtTwo : beta};
+  };
+  longitudinal_[kR] = longitudinal(p.alphaR, p.betaR);
+  longitudinal_[kTT] = longitudinal(p.resolvedAlphaTT(), p.resolvedBetaTT());
+  longitudinal_[kTRT] = longitudinal(p.resolvedAlphaTRT(), p.resolvedBetaTRT());
   gammaTT_ = radians(p.gammaTT);
   ttAzimuthNorm_ = 2 * std::atan(kPi / gammaTT_);
   gammaG_ = radians(p.gammaG);
   phiG_ = radians(p.phiG);
   phiGJitter_ = radians(p.phiGjitter);
 
-  // Integrals of the unit-height Gaussian lobes over theta_h and phi; the colour's luminance and
-  // the intensity are applied per point.
-  energy_[kR] = 4 * kSqrtTwoPi * longitudinal_[kR].beta;
-  energy_[kTT] = kTwoPi * longitudinal_[kTT].beta * gammaTT_;
-  energy_[kTRT] = 4 * kSqrtTwoPi * longitudinal_[kTRT].beta;
-  energy_[kG] = 4 * kPi * longitudinal_[kTRT].beta * gammaG_;
-  energy_[kD] = kPi * kPi;
+  ttAzimuthIntegral_ = gaussianShape ? kSqrtTwoPi * gammaTT_ * std::erf(kPi / (kSqrtTwo * gammaTT_))
+                                     : gammaTT_ * ttAzimuthNorm_;
+  const std::vector<shading::QuadratureNode> rule = shading::gaussLegendre(64, 0, 1);
+  for (int x = 0; x < 3; ++x)
+    for (int k = 0; k < kLobeChoiceViews; ++k) {
+      const double thetaO = kPi * (double(k) / (kLobeChoiceViews - 1) - 0.5);
+      longitudinalAlbedo_[x][k] = static_cast<float>(
+          longitudinalAlbedoAt(longitudinal_[x].alpha, longitudinal_[x].beta, gaussianShape,
+                               std::clamp(thetaO, -double(kMaxTheta), double(kMaxTheta)), rule));
+    }
+}
+
+float HairBsdf::longitudinalAlbedo(int lobe, float thetaO) const {
+  const float at =
+      std::clamp((thetaO / kPi + 0.5f) * (kLobeChoiceViews - 1), 0.0f, float(kLobeChoiceViews - 1));
+  const int k = std::min(static_cast<int>(at), kLobeChoiceViews - 2);
+  const float s = at - k;
+  return (1 - s) * longitudinalAlbedo_[lobe][k] + s * longitudinalAlbedo_[lobe][k + 1];
+}
+
+// The glint's shape integrated over phi in (-pi, pi]: both signs of phi, phi-hat in [0, pi].
+float HairBsdf::glintAzimuthIntegral(const HairPoint& p) const {
+  if (params_.lobeShape == LobeShape::Cauchy) return 2 * gammaG_ * p.glintAzimuth.range;
+  const float s = kSqrtTwo * gammaG_;
+  return kSqrtTwoPi * gammaG_ * (std::erf((kPi - p.phiG) / s) + std::erf(p.phiG / s));
 }
 
 HairPoint HairBsdf::prepare(Vec3 wo, Color cs, uint32_t strandId) const {
@@ -157,22 +218,19 @@ HairPoint HairBsdf::prepare(Vec3 wo, Color cs, uint32_t strandId) const {
   // theta_i in [-pi/2, pi/2] keeps theta_h = (theta_i + theta_o) / 2 in this interval.
   const float hLo = 0.5f * (p.thetaO - 0.5f * kPi), hHi = 0.5f * (p.thetaO + 0.5f * kPi);
   for (int x = 0; x < 3; ++x)
-    p.longitudinal[x] = rangeBetween(hLo, hHi, longitudinal_[x].alpha, longitudinal_[x].beta);
+    p.longitudinal[x] =
+        rangeBetween(hLo, hHi, longitudinal_[x].alpha, longitudinal_[x].samplingWidth);
 
   const float jitter = phiGJitter_ * (2 * shading::hashToUnitFloat(strandId) - 1);
   p.phiG = std::clamp(phiG_ + jitter, 0.0f, kPi);
   p.glintAzimuth = rangeBetween(0, kPi, p.phiG, gammaG_);
 
-  std::array<float, kHairLobeCount> energy = energy_;
-  if (m.lobeShape == LobeShape::Cauchy) {
-    // Integrals of the unit-height Cauchy lobes over the truncated domain.
-    const auto& l = longitudinal_;
-    const auto& r = p.longitudinal;
-    energy[kR] = 4 * l[kR].beta * r[kR].range;
-    energy[kTT] = l[kTT].beta * r[kTT].range * gammaTT_ * ttAzimuthNorm_;
-    energy[kTRT] = 4 * l[kTRT].beta * r[kTRT].range;
-    energy[kG] = l[kTRT].beta * r[kTRT].range * 2 * gammaG_ * p.glintAzimuth.range;
-  }
+  // Each lobe's directional albedo at this view; the azimuthal integral of cos(phi/2) is 4, and
+  // the diffuse lobe's albedo is exactly Kd Cs.
+  const float trt = longitudinalAlbedo(kTRT, p.thetaO);
+  std::array<float, kHairLobeCount> energy{4 * longitudinalAlbedo(kR, p.thetaO),
+                                           ttAzimuthIntegral_ * longitudinalAlbedo(kTT, p.thetaO),
+                                           4 * trt, glintAzimuthIntegral(p) * trt, kPi * kPi};
   float total = 0;
   for (int x = 0; x < kHairLobeCount; ++x) {
     energy[x] *= luminance(p.color[x]);
@@ -191,13 +249,15 @@ HairPoint HairBsdf::prepare(Vec3 wo, Color cs, uint32_t strandId) const {
     p.lobeCdf[x] = cdf;
     if (p.lobePdf[x] > 0) last = x;
   }
-  for (int x = last; x < kHairLobeCount; ++x) p.lobeCdf[x] = 1;
+  for (int x = last; x < kHairLobeCount; ++x)
+    p.lobeCdf[x] = 1;
   return p;
 }
 
 void HairBsdf::prepare(std::span<const Vec3> wo, std::span<const Color> cs,
                        std::span<const uint32_t> strandId, std::span<HairPoint> out) const {
-  for (size_t i = 0; i < out.size(); ++i) out[i] = prepare(wo[i], cs[i], strandId[i]);
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = prepare(wo[i], cs[i], strandId[i]);
 }
 
 HairBsdf::Angles HairBsdf::incidentAngles(const HairPoint& p, Vec3 wi) const {
@@ -208,8 +268,8 @@ HairBsdf::Angles HairBsdf::incidentAngles(const HairPoint& p, Vec3 wi) const {
   a.cosThetaI = i.cosTheta;
   a.phi = shading::wrapAngle(p.phiO - azimuthOf(wi));
   // cos^2(theta_d) = (1 + cos(theta_o - theta_i)) / 2
-  a.cos2ThetaD = std::max(
-      0.5f * (1 + p.cosThetaO * a.cosThetaI + p.sinThetaO * a.sinThetaI), kMinCos2ThetaD);
+  a.cos2ThetaD =
+      std::max(0.5f * (1 + p.cosThetaO * a.cosThetaI + p.sinThetaO * a.sinThetaI), kMinCos2ThetaD);
   return a;
 }
 
@@ -231,7 +291,7 @@ HairLobeValues HairBsdf::lobeTerms(const HairPoint& p, const Angles& a, bool wan
     std::array<float, 3> longPdf{};
     for (int x = 0; x < 3; ++x) {
       // The density is per theta_h; theta_i = 2 theta_h - theta_o halves it.
-      longPdf[x] = 0.5f * truncatedCauchyPdf(longitudinal_[x].beta, p.longitudinal[x],
+      longPdf[x] = 0.5f * truncatedCauchyPdf(longitudinal_[x].samplingWidth, p.longitudinal[x],
                                              thetaH - longitudinal_[x].alpha);
     }
     const std::array<float, 4> azimuthPdf{
@@ -301,8 +361,8 @@ float HairBsdf::sampleTheta(const HairPoint& p, HairLobe lobe, float u) const {
   const int x = static_cast<int>(lobe);
   if (x == kD) return sampleCosSquaredTheta(u);
   const int l = longitudinalOf(x);
-  const float thetaH =
-      longitudinal_[l].alpha + sampleTruncatedCauchy(longitudinal_[l].beta, p.longitudinal[l], u);
+  const float thetaH = longitudinal_[l].alpha +
+                       sampleTruncatedCauchy(longitudinal_[l].samplingWidth, p.longitudinal[l], u);
   return std::clamp(2 * thetaH - p.thetaO, -kMaxTheta, kMaxTheta);
 }
 
@@ -315,8 +375,10 @@ float HairBsdf::samplePhi(const HairPoint& p, HairLobe lobe, float u) const {
       const float v = u < 0.5f ? 2 * u : 2 * u - 1;
       return sign * (p.phiG + sampleTruncatedCauchy(gammaG_, p.glintAzimuth, v));
     }
-    case HairLobe::Diffuse: return kTwoPi * u - kPi;
-    default: return 2 * std::asin(std::clamp(2 * u - 1, -1.0f, 1.0f));  // R and TRT
+    case HairLobe::Diffuse:
+      return kTwoPi * u - kPi;
+    default:
+      return 2 * std::asin(std::clamp(2 * u - 1, -1.0f, 1.0f));  // R and TRT
   }
 }
 
@@ -329,7 +391,8 @@ HairBsdfSample HairBsdf::sample(const HairPoint& p, float uLobe, Vec2 u) const {
     // u = 1 (outside the documented [0, 1)) must still pick a lobe of non-zero probability.
     const float lobeU = std::min(uLobe, 0x1.fffffep-1f);
     int x = 0;
-    while (x < kHairLobeCount - 1 && !(lobeU < p.lobeCdf[x])) ++x;
+    while (x < kHairLobeCount - 1 && !(lobeU < p.lobeCdf[x]))
+      ++x;
     s.lobe = static_cast<HairLobe>(x);
     const float thetaI = sampleTheta(p, s.lobe, u.x);
     const float phi = samplePhi(p, s.lobe, u.y);
@@ -346,7 +409,8 @@ HairBsdfSample HairBsdf::sample(const HairPoint& p, float uLobe, Vec2 u) const {
 
 void HairBsdf::sample(const HairPoint& p, std::span<const float> uLobe, std::span<const Vec2> u,
                       std::span<HairBsdfSample> out) const {
-  for (size_t i = 0; i < out.size(); ++i) out[i] = sample(p, uLobe[i], u[i]);
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = sample(p, uLobe[i], u[i]);
 }
 
 }  // namespace hair

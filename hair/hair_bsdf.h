@@ -2,14 +2,24 @@
 // sampled as in ISHair (Ou et al. 2012). Formulas: shared/hair-model.md.
 //
 // Work is split in three tiers so that nothing is computed more often than it changes:
-//   1. HairBsdf      per material (per grid): angles in radians, lobe energies, azimuthal
-//                    normalisations.
+//   1. HairBsdf      per material (per grid): angles in radians, azimuthal normalisations, and
+//                    a table over theta_o of each lobe's colourless directional albedo.
 //   2. HairPoint     per shading point: view angles, lobe colours, lobe-choice CDF, the
 //                    truncated-Cauchy ranges (A, B) of every lobe, the strand's glint position.
 //   3. per sample    eval(), pdf(), sample(): only what depends on the incident direction.
 // All directions are in the fibre frame: x along the tangent (root to tip), y and z spanning the
 // normal plane. theta = asin(w.x) and phi = atan2(w.z, w.y); both directions point away from the
 // fibre. `f` excludes the cosine: L_o = integral of f L_i cos(theta_i) dw_i.
+//
+// Two deliberate departures from hair-model.md, both lowering the variance of the sample weights
+// without changing what is estimated (app/examples/lighting/README.md has the figures):
+//  - Lobe choice: P_X is proportional to lobe X's directional albedo at the point's view, the
+//    integral of f_X cos(theta_i) over the sphere, rather than to an energy of the material that
+//    ignores truncation and the factor cos^2(theta_i) / cos^2(theta_d). The two agree near
+//    theta_o = 0 and part toward grazing views, where the fixed energies over-pick the wide lobes.
+//  - A Gaussian longitudinal lobe of width beta is sampled through a truncated Cauchy of scale
+//    beta / sqrt(2) rather than beta: among Cauchy densities q that is the one minimising
+//    the integral of g^2 / q, the second moment of the weight g / q.
 #pragma once
 
 #include <algorithm>
@@ -34,6 +44,9 @@ enum class HairLobe : uint8_t { R, TT, TRT, Glint, Diffuse, Uniform };
 inline constexpr int kHairLobeCount = 5;  // the lobes a HairBsdf is made of (Uniform is not one)
 const char* lobeName(HairLobe lobe);      // "R", "TT", "TRT", "G", "D", "U"
 
+// The lobe-choice table's views, evenly spaced in theta_o over [-pi/2, pi/2] (2 degrees apart).
+inline constexpr int kLobeChoiceViews = 91;
+
 // A unit direction in the fibre frame from its longitudinal and azimuthal angles (radians).
 inline Vec3 fibreDirection(float theta, float phi) {
   // radians(90) rounds above pi/2; a negative cosine would turn the azimuth around.
@@ -51,19 +64,19 @@ struct LongitudinalRange {
 // struct because every sample reads all of it; a grid stores one per point.
 struct HairPoint {
   float thetaO = 0, sinThetaO = 0, cosThetaO = 1, phiO = 0;
-  std::array<Color, kHairLobeCount> color{};  // lobe colour times intensity (Kd Cs / pi^2 for D)
+  std::array<Color, kHairLobeCount> color{};    // lobe colour times intensity (Kd Cs / pi^2 for D)
   std::array<float, kHairLobeCount> lobePdf{};  // lobe-choice probabilities P_X
   std::array<float, kHairLobeCount> lobeCdf{};
   std::array<LongitudinalRange, 3> longitudinal{};  // R, TT, TRT (the glint uses TRT's)
-  float phiG = 0;                    // this strand's glint azimuth
+  float phiG = 0;                                   // this strand's glint azimuth
   LongitudinalRange glintAzimuth{};  // phi-hat - phiG = gammaG tan(t), phi-hat in [0, pi]
 };
 
 struct HairBsdfSample {
   Vec3 wi;
-  Color f;       // BSDF value (no cosine)
+  Color f;        // BSDF value (no cosine)
   float pdf = 0;  // solid-angle density of the whole sampler (mixture), 0 if no sample
-  Color weight;  // f cos(theta_i) / pdf
+  Color weight;   // f cos(theta_i) / pdf
   HairLobe lobe = HairLobe::R;
 };
 
@@ -110,6 +123,7 @@ class HairBsdf {
  private:
   struct Longitudinal {
     float alpha, beta;
+    float samplingWidth;  // the truncated Cauchy's scale: beta / sqrt(2) for Gaussians, else beta
   };
   struct Angles;  // the incident direction's angles, shared by every lobe
 
@@ -124,7 +138,14 @@ class HairBsdf {
   std::array<Longitudinal, 3> longitudinal_{};  // R, TT, TRT, radians
   float gammaTT_ = 0, ttAzimuthNorm_ = 0;       // C_TT = 2 atan(pi / gammaTT)
   float gammaG_ = 0, phiG_ = 0, phiGJitter_ = 0;
-  std::array<float, kHairLobeCount> energy_{};  // colourless lobe energies (Gaussian shapes)
+  float ttAzimuthIntegral_ = 0;  // the TT lobe's azimuthal shape over (-pi, pi]
+  // The longitudinal factor of each lobe's directional albedo (R, TT, TRT: the integral over
+  // theta_i of the lobe's shape times cos^2 theta_i / cos^2 theta_d) at the lobe-choice views
+  // (kLobeChoiceViews); points interpolate linearly between them.
+  std::array<std::array<float, kLobeChoiceViews>, 3> longitudinalAlbedo_{};
+
+  float longitudinalAlbedo(int lobe, float thetaO) const;
+  float glintAzimuthIntegral(const HairPoint& p) const;
 };
 
 }  // namespace hair

@@ -1,5 +1,6 @@
 // A double-precision reference of the hair BSDF (Sadeghi et al. 2010) and of its ISHair sampling
-// densities, written from shared/hair-model.md and interface.md §2 "Surfaces" — deliberately NOT
+// densities, written from shared/hair-model.md and interface.md §2 "Surfaces" (with the two
+// departures hair/hair_bsdf.h states: the lobe choice and the Cauchy scale) — deliberately NOT
 // from hair/hair_bsdf.cpp, so that the two can be compared.
 //
 // Conventions (hair-model.md "Frame and angles"): theta in [-pi/2, pi/2], relative azimuth
@@ -8,12 +9,17 @@
 // Densities are per unit solid angle, dω = cos(theta) dtheta dphi.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <vector>
 
+#include "hair/hair_bsdf.h"
 #include "hair/hair_parameters.h"
 #include "shading/color.h"
+#include "shading/quadrature.h"
 #include "shading/rng.h"
 #include "shading/vecmath.h"
 
@@ -64,6 +70,9 @@ struct Material {
   Rgb cR, cTT, cTRT, cs;
   double iR = 1, iTT = 1, iTRT = 1, iG = 2, kd = 0;
   std::array<double, 3> alpha{}, beta{};  // longitudinal shift and width of R, TT, TRT
+  // The scale of the truncated Cauchy that samples each longitudinal lobe (hair/hair_bsdf.h):
+  // beta / sqrt(2) for Gaussians, beta for lobeshape "cauchy".
+  std::array<double, 3> samplingBeta{};
   double gammaTT = 0, gammaG = 0, phiG = 0;
 };
 
@@ -93,6 +102,8 @@ inline Material resolve(const hair::HairParameters& p, shading::Color cs, double
              radians(p.alphaTRT ? double(*p.alphaTRT) : -3 * alphaR / 2)};
   m.beta = {radians(betaR), radians(p.betaTT ? double(*p.betaTT) : betaR / 2),
             radians(p.betaTRT ? double(*p.betaTRT) : 2 * betaR)};
+  for (int x = 0; x < 3; ++x)
+    m.samplingBeta[x] = m.cauchy ? m.beta[x] : m.beta[x] / std::sqrt(2.0);
   m.gammaTT = radians(p.gammaTT);
   m.gammaG = radians(p.gammaG);
   m.phiG = radians(phiGDegrees);
@@ -152,20 +163,21 @@ inline Rgb bsdf(const Material& m, const Angles& a) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// ISHair densities (hair-model.md "ISHair sampling").
+// ISHair densities (hair-model.md "ISHair sampling", with the Cauchy scale s = samplingBeta).
 
 // A_X - B_X: the angular range of the truncated Cauchy in theta_h for lobe X (R, TT, TRT).
 inline double longitudinalRange(const Material& m, int x, double thetaO) {
-  const double a = std::atan(((thetaO + kPi / 2) / 2 - m.alpha[x]) / m.beta[x]);
-  const double b = std::atan(((thetaO - kPi / 2) / 2 - m.alpha[x]) / m.beta[x]);
+  const double s = m.samplingBeta[x];
+  const double a = std::atan(((thetaO + kPi / 2) / 2 - m.alpha[x]) / s);
+  const double b = std::atan(((thetaO - kPi / 2) / 2 - m.alpha[x]) / s);
   return a - b;
 }
 
-// p_X(theta_i) = beta / (2 (A - B) ((theta_h - alpha)^2 + beta^2)).
+// p_X(theta_i) = s / (2 (A - B) ((theta_h - alpha)^2 + s^2)).
 inline double longitudinalPdf(const Material& m, int x, double thetaO, double thetaI) {
   const double d = 0.5 * (thetaI + thetaO) - m.alpha[x];
-  const double beta = m.beta[x];
-  return beta / (2 * longitudinalRange(m, x, thetaO) * (d * d + beta * beta));
+  const double s = m.samplingBeta[x];
+  return s / (2 * longitudinalRange(m, x, thetaO) * (d * d + s * s));
 }
 
 inline double ttAzimuthNorm(const Material& m) {
@@ -205,48 +217,117 @@ inline std::array<double, kLobeCount> lobePdfs(const Material& m, const Angles& 
   return p;
 }
 
-// Lobe-choice energies E_X lum(C_X). Gaussian shape: the closed forms of hair-model.md (unit-height
-// Gaussians, ignoring 1/cos^2 theta_d and truncation). Cauchy shape: the exact integrals of the
-// unit-height Cauchy lobes over the truncated domain theta_h in [(theta_o - pi/2)/2,
-// (theta_o + pi/2)/2], phi in (-pi, pi]:
-//   ∫ beta^2/((h-alpha)^2+beta^2) dh = beta (A - B),    ∫ cos(phi/2) dphi = 4,
-//   ∫ gTT^2/((pi-|phi|)^2+gTT^2) dphi = gTT C_TT,       ∫ gG^2/((|phi|-phiG)^2+gG^2) dphi = 2 gG
-//   (C_G - D_G).
-// Diffuse: E_D = Kd lum(Cs) for both shapes.
-inline std::array<double, kLobeCount> energies(const Material& m, double thetaO) {
-  const double sqrt2Pi = std::sqrt(2 * kPi);
-  const double lumTRT = luminance(m.cTRT);
-  std::array<double, kLobeCount> e{};
-  if (!m.cauchy) {
-    e[kR] = 4 * sqrt2Pi * m.beta[kR] * m.iR;
-    e[kTT] = 2 * kPi * m.beta[kTT] * m.gammaTT * m.iTT;
-    e[kTRT] = 4 * sqrt2Pi * m.beta[kTRT] * m.iTRT;
-    e[kG] = 4 * kPi * m.beta[kTRT] * m.gammaG * m.iTRT * m.iG;
-  } else {
-    const double rR = longitudinalRange(m, kR, thetaO), rTT = longitudinalRange(m, kTT, thetaO),
-                 rTRT = longitudinalRange(m, kTRT, thetaO);
-    e[kR] = m.beta[kR] * rR * 4 * m.iR;
-    e[kTT] = m.beta[kTT] * rTT * m.gammaTT * ttAzimuthNorm(m) * m.iTT;
-    e[kTRT] = m.beta[kTRT] * rTRT * 4 * m.iTRT;
-    e[kG] = m.beta[kTRT] * rTRT * 2 * m.gammaG * glintAzimuthRange(m) * m.iTRT * m.iG;
-  }
-  e[kR] *= luminance(m.cR);
-  e[kTT] *= luminance(m.cTT);
-  e[kTRT] *= lumTRT;
-  e[kG] *= lumTRT;
-  e[kD] = m.kd * luminance(m.cs);
-  return e;
+// ---------------------------------------------------------------------------------------------
+// Lobe choice (hair/hair_bsdf.h, "Lobe choice"): P_X is proportional to lobe X's directional
+// albedo lum(∫ f_X cos(theta_i) dω_i), interpolated linearly in theta_o between
+// hair::kLobeChoiceViews views evenly spaced in [-pi/2, pi/2]. Computed here in theta_i (not in
+// the library's Cauchy variable) by composite Gauss-Legendre.
+
+// ∫ g over [lo, hi]: 8-point Gauss-Legendre on `panels` equal panels.
+template <class G>
+double integrate(const G& g, double lo, double hi, int panels) {
+  static const std::vector<shading::QuadratureNode> rule = shading::gaussLegendre(8, 0, 1);
+  double sum = 0;
+  const double width = (hi - lo) / panels;
+  for (int k = 0; k < panels; ++k)
+    for (const shading::QuadratureNode& n : rule)
+      sum += width * n.weight * g(lo + width * (k + n.x));
+  return sum;
 }
 
-// P_X = E_X lum(C_X) / sum of E. All zero for a black material (the caller decides).
+// The view of table entry k, kept off the poles as the library keeps every theta.
+inline double lobeChoiceView(int k) {
+  const double view = kPi * (double(k) / (hair::kLobeChoiceViews - 1) - 0.5);
+  return std::clamp(view, -kPi / 2 + 1e-4, kPi / 2 - 1e-4);
+}
+
+// The integral over theta_i of lobe x's longitudinal shape times cos^2(theta_i) /
+// cos^2(theta_d) at every table view: the colourless longitudinal factor of its albedo.
+inline std::vector<double> computeLongitudinalAlbedos(const Material& m, int x) {
+  std::vector<double> table;
+  for (int k = 0; k < hair::kLobeChoiceViews; ++k) {
+    const double thetaO = lobeChoiceView(k);
+    // 0.25-degree panels resolve the narrowest lobe the parameters allow (width 2 x 0.5 degrees
+    // in theta_i) to ~1e-10.
+    table.push_back(integrate(
+        [&](double thetaI) {
+          const double c = std::cos(thetaI), cd = std::cos((thetaO - thetaI) / 2);
+          const double dh = (thetaI + thetaO) / 2 - m.alpha[x];
+          const double shape = m.cauchy ? unitCauchy(m.beta[x], dh) : gaussian(m.beta[x], dh);
+          // the views stay off the poles, so cos(theta_d) > 0
+          return shape * c * c / (cd * cd);
+        },
+        -kPi / 2, kPi / 2, 720));
+  }
+  return table;
+}
+
+// The table of a lobe, computed once per (shape, alpha, beta): the tests ask thousands of times.
+inline const std::vector<double>& longitudinalAlbedos(const Material& m, int x) {
+  using Key = std::array<double, 3>;
+  static std::map<Key, std::vector<double>> cache;
+  const Key key{double(m.cauchy), m.alpha[x], m.beta[x]};
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, computeLongitudinalAlbedos(m, x)).first;
+  return it->second;
+}
+
+// The azimuthal shapes integrated over phi in (-pi, pi], as twice the integral over phi-hat in
+// [0, pi], split at the lobe's centre into panels of a quarter of its width.
+inline double azimuthalIntegral(const Material& m, int lobe) {
+  const auto shape = [&](double width, double x) {
+    return m.cauchy ? unitCauchy(width, x) : gaussian(width, x);
+  };
+  const auto pieces = [&](const auto& g, double centre, double width) {
+    const auto panels = [&](double length) {
+      return std::max(8, int(std::ceil(4 * length / width)));
+    };
+    return integrate(g, 0, centre, panels(centre)) +
+           integrate(g, centre, kPi, panels(kPi - centre));
+  };
+  switch (lobe) {
+    case kTT:
+      return 2 * pieces([&](double p) { return shape(m.gammaTT, kPi - p); }, kPi, m.gammaTT);
+    case kG:
+      return 2 * pieces([&](double p) { return shape(m.gammaG, p - m.phiG); }, m.phiG, m.gammaG);
+    default:
+      return 2 * integrate([](double p) { return std::cos(p / 2); }, 0, kPi, 16);
+  }
+}
+
+// Each lobe's directional albedo (luminance) from the longitudinal factors of R, TT and TRT.
+inline std::array<double, kLobeCount> lobeAlbedos(const Material& m,
+                                                  const std::array<double, 3>& longitudinal) {
+  const double lumTRT = luminance(m.cTRT) * m.iTRT, cosHalfPhi = azimuthalIntegral(m, kR);
+  return {luminance(m.cR) * m.iR * cosHalfPhi * longitudinal[kR],
+          luminance(m.cTT) * m.iTT * azimuthalIntegral(m, kTT) * longitudinal[kTT],
+          lumTRT * cosHalfPhi * longitudinal[kTRT],
+          lumTRT * m.iG * azimuthalIntegral(m, kG) * longitudinal[kTRT], m.kd * luminance(m.cs)};
+}
+
+// The albedos at table view k.
+inline std::array<double, kLobeCount> lobeAlbedosAtView(const Material& m, int k) {
+  return lobeAlbedos(m, {longitudinalAlbedos(m, kR)[k], longitudinalAlbedos(m, kTT)[k],
+                         longitudinalAlbedos(m, kTRT)[k]});
+}
+
+// P_X, from the albedos interpolated linearly in theta_o. All zero for a black material (the
+// caller decides).
 inline std::array<double, kLobeCount> lobeProbabilities(const Material& m, double thetaO) {
-  std::array<double, kLobeCount> e = energies(m, thetaO);
-  double total = 0;
-  for (double v : e)
-    total += v;
-  for (double& v : e)
+  const double at = std::clamp((thetaO / kPi + 0.5) * (hair::kLobeChoiceViews - 1), 0.0,
+                               double(hair::kLobeChoiceViews - 1));
+  const int k = std::min(int(at), hair::kLobeChoiceViews - 2);
+  const double s = at - k;
+  std::array<double, 3> longitudinal{};
+  for (int x = 0; x < 3; ++x) {
+    const std::vector<double>& table = longitudinalAlbedos(m, x);
+    longitudinal[x] = (1 - s) * table[k] + s * table[k + 1];
+  }
+  std::array<double, kLobeCount> p = lobeAlbedos(m, longitudinal);
+  const double total = p[0] + p[1] + p[2] + p[3] + p[4];
+  for (double& v : p)
     v = total > 0 ? v / total : 0;
-  return e;
+  return p;
 }
 
 // Mixture density p_ω = Σ P_X p_X.

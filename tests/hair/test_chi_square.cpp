@@ -96,7 +96,11 @@ void testConfiguration(const HairBsdf& bsdf, const HairPoint& p, const Resolutio
     for (double c : h.lobe[x])
       count += c;
     if (count < 2000) continue;
-    out.push_back({where + " lobe " + names[x], chiSquareTest(h.lobe[x], expected(x + 1, count))});
+    const ChiSquareResult r = chiSquareTest(h.lobe[x], expected(x + 1, count));
+    // A broad lobe drawn a few thousand times (the diffuse lobe at grazing views) expects fewer
+    // than 5 samples in every cell: pooled into one cell, its test has no degree of freedom.
+    if (r.dof == 0 && r.cellsPooled == int(h.lobe[x].size())) continue;
+    out.push_back({where + " lobe " + names[x], r});
   }
 }
 

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <iostream>
+#include <numeric>
 
 #include "hair_reference.h"
 #include "hair_test_support.h"
@@ -13,8 +14,11 @@ namespace ref = hairref;
 
 namespace {
 
-// The lobe-choice probabilities are a handful of float products and one division.
-constexpr double kRelProbability = 1e-5;
+// The lobe-choice probabilities: float interpolation of a table that the library and the reference
+// integrate by different rules. Within 2 degrees of the fibre axis the table's end view has a
+// feature 1e-4 rad wide (cos(theta_i) / cos(theta_d) near theta_i = -theta_o), where the two
+// agree to 2e-5; elsewhere to 2e-6.
+constexpr double kRelProbability = 1e-4;
 
 double degreesOf(float radians) {
   return double(radians) * 180 / ref::kPi;
@@ -127,14 +131,38 @@ std::vector<MaterialCase> referenceMaterials() {
 
 }  // namespace
 
-TEST_CASE("reference densities integrate to one and Cauchy energies are exact integrals",
+// Each lobe's directional albedo lum(∫ f_X cos(theta_i) dω_i) at view theta_o by `rule`.
+std::array<double, ref::kLobeCount> sphereAlbedos(const ref::Material& m, const SphereRule& rule,
+                                                  double thetaO) {
+  std::array<double, ref::kLobeCount> albedo{};
+  for (size_t j = 0; j < rule.theta.x.size(); ++j) {
+    const double thetaI = rule.theta.x[j];
+    const double cosI = std::cos(thetaI);
+    for (size_t k = 0; k < rule.phi.x.size(); ++k) {
+      const auto f = ref::lobeValues(m, {thetaO, thetaI, rule.phi.x[k]});
+      for (int x = 0; x < ref::kLobeCount; ++x)
+        albedo[x] += rule.theta.w[j] * rule.phi.w[k] * cosI * cosI * ref::luminance(f[x]);
+    }
+  }
+  return albedo;
+}
+
+// The lobe-choice table's view nearest to theta_o (degrees).
+int nearestLobeChoiceView(double thetaODeg) {
+  return int(std::lround((thetaODeg / 180 + 0.5) * (hair::kLobeChoiceViews - 1)));
+}
+
+TEST_CASE("reference densities integrate to one and lobe albedos are integrals of f cos",
           "[hair][reference]") {
   // Validates the reference itself, in double precision, before anything is compared with it.
   Tally t;
   for (const MaterialCase& mc : referenceMaterials()) {
     const ref::Material m = ref::resolve(mc.params, mc.cs);
-    for (double thetaODeg : kViewThetas) {
-      const double thetaO = ref::radians(thetaODeg);
+    for (double viewDeg : kViewThetas) {
+      // At the table's views the lobe-choice probabilities are the albedos themselves.
+      const int view = nearestLobeChoiceView(viewDeg);
+      const double thetaO = ref::lobeChoiceView(view);
+      const double thetaODeg = thetaO * 180 / ref::kPi;
       // 4-degree panels of order 8 (refined around the lobes) integrate the narrowest Cauchy
       // here (scale 2 beta = 4 degrees in theta_i) to ~1e-10.
       const SphereRule rule = sphereRule(m, thetaO, ref::radians(4), 8);
@@ -166,59 +194,30 @@ TEST_CASE("reference densities integrate to one and Cauchy energies are exact in
       t.check(std::abs(mixture - 1) < 1e-9,
               [&] { return str(mc.name, " theta_o=", thetaODeg, " mixture integral ", mixture); });
 
-      // Lobe energies: integrate the unit-height, colourless lobes over theta_h in
-      // [(theta_o - pi/2)/2, (theta_o + pi/2)/2] and phi in [-pi, pi].
-      const double hLo = (thetaO - ref::kPi / 2) / 2, hHi = (thetaO + ref::kPi / 2) / 2;
-      const auto shape = [&](double w, double x) {
-        return m.cauchy ? ref::unitCauchy(w, x) : ref::gaussian(w, x);
-      };
-      const auto integrateH = [&](int x) {
-        // The Gaussian energies ignore the truncation: integrate over +-40 widths instead.
-        const double lo = m.cauchy ? hLo : m.alpha[x] - 40 * m.beta[x];
-        const double hi = m.cauchy ? hHi : m.alpha[x] + 40 * m.beta[x];
-        std::vector<double> b{lo, hi};
-        addLobeBreaks(b, m.alpha[x], m.beta[x], lo, hi);
-        const Rule r = compositeRule(b, m.beta[x] / 2, 10);
-        double s = 0;
-        for (size_t i = 0; i < r.x.size(); ++i)
-          s += r.w[i] * shape(m.beta[x], r.x[i] - m.alpha[x]);
-        return s;
-      };
-      const auto integratePhi = [&](const std::function<double(double)>& g, double width) {
-        std::vector<double> b{-ref::kPi, 0, ref::kPi};
-        for (double s : {-1.0, 1.0})
-          addLobeBreaks(b, s * m.phiG, width, -ref::kPi, ref::kPi);
-        const Rule r = compositeRule(b, width / 2, 10);
-        double s = 0;
-        for (size_t i = 0; i < r.x.size(); ++i)
-          s += r.w[i] * g(r.x[i]);
-        return s;
-      };
-      // The Gaussian azimuthal energies ignore the truncation as well (a Gaussian of width gamma
-      // has integral gamma sqrt(2 pi) per side).
-      const double ttPhi =
-          m.cauchy
-              ? integratePhi([&](double p) { return shape(m.gammaTT, ref::kPi - std::abs(p)); },
-                             m.gammaTT)
-              : 2 * m.gammaTT * std::sqrt(2 * ref::kPi) / 2;
-      const double gPhi =
-          m.cauchy ? integratePhi([&](double p) { return shape(m.gammaG, std::abs(p) - m.phiG); },
-                                  m.gammaG)
-                   : 2 * m.gammaG * std::sqrt(2 * ref::kPi);
-      const double cosPhi = integratePhi([](double p) { return std::cos(p / 2); }, 0.5);
-      std::array<double, ref::kLobeCount> numeric{
-          integrateH(ref::kR) * cosPhi * m.iR * ref::luminance(m.cR),
-          integrateH(ref::kTT) * ttPhi * m.iTT * ref::luminance(m.cTT),
-          integrateH(ref::kTRT) * cosPhi * m.iTRT * ref::luminance(m.cTRT),
-          integrateH(ref::kTRT) * gPhi * m.iTRT * m.iG * ref::luminance(m.cTRT),
-          // Kd Cs / pi^2 over an interval of pi/2 in theta_h and 2 pi in phi
-          m.kd * ref::luminance(m.cs) / (ref::kPi * ref::kPi) * (ref::kPi / 2) * (2 * ref::kPi)};
-      const auto e = ref::energies(m, thetaO);
+      // Lobe albedos: the sphere integral of f cos, from the reference's own f, in (theta_i, phi)
+      // where lobeAlbedosAtView integrates in theta_i only.
+      const auto albedo = sphereAlbedos(m, rule, thetaO);
+      const auto want = ref::lobeAlbedosAtView(m, view);
       for (int x = 0; x < ref::kLobeCount; ++x)
-        t.check(closeTo(e[x], numeric[x], 1e-9, 1e-300), [&] {
-          return str(mc.name, " theta_o=", thetaODeg, " energy ", x, " = ", e[x], ", integral ",
-                     numeric[x]);
+        t.check(closeTo(want[x], albedo[x], 1e-9, 1e-300), [&] {
+          return str(mc.name, " theta_o=", thetaODeg, " albedo ", x, " = ", want[x],
+                     ", sphere integral ", albedo[x]);
         });
+
+      // Between two views the probabilities are interpolated; halfway, where that departs most
+      // from the albedo shares at the view itself, it stays within 0.5% absolute (measured: 0.11%
+      // at theta_o = 87 degrees, below 0.05% at the other views).
+      if (view + 1 < hair::kLobeChoiceViews) {
+        const double mid = 0.5 * (thetaO + ref::lobeChoiceView(view + 1));
+        const auto shares = sphereAlbedos(m, sphereRule(m, mid, ref::radians(4), 8), mid);
+        const double total = std::accumulate(shares.begin(), shares.end(), 0.0);
+        const auto interpolated = ref::lobeProbabilities(m, mid);
+        for (int x = 0; x < ref::kLobeCount; ++x)
+          t.check(std::abs(interpolated[x] - shares[x] / total) < 0.005, [&] {
+            return str(mc.name, " theta_o=", mid * 180 / ref::kPi, " P_", x, " = ", interpolated[x],
+                       ", albedo share ", shares[x] / total);
+          });
+      }
     }
   }
   CHECK_TALLY(t);

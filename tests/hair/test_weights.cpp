@@ -5,10 +5,12 @@
 // and a ratio of sums is at most the largest ratio of terms. For one lobe,
 //   a_X / b_X = C_X I_X (shape_theta / p_theta) (shape_phi / p_phi) (cos^2 theta_i / cos^2 theta_d)
 //               / P_X
-// with cos^2 theta_i / cos^2 theta_d <= 4; a unit-height Gaussian over the Cauchy density of the
-// same centre and scale, truncated to an angular range R, is at most (1 + t^2) e^{-t^2/2} <= 2/√e
-// = 1.2131 times R * scale (exactly R * scale for lobeshape "cauchy"); in theta_i (theta_h scaled
-// by 2) that is 2 R beta; cos(phi/2) over its density cos(phi/2)/4 is 4; TT's azimuthal Gaussian
+// with cos^2 theta_i / cos^2 theta_d <= 4; a unit-height Gaussian of width w over the Cauchy
+// density of the same centre and scale k w, truncated to an angular range R, is at most
+// R w e^{-u^2/2} (u^2 + k^2) / k, whose largest value is 2 e^{-(2 - k^2)/2} / k times R w (for
+// k^2 < 2): 2/√e = 1.2131 for k = 1, 1.3362 for the longitudinal lobes' k = 1/√2 (exactly R w
+// for lobeshape "cauchy"); in theta_i (theta_h scaled by 2) that is 2 R beta times the factor;
+// cos(phi/2) over its density cos(phi/2)/4 is 4; TT's azimuthal Gaussian
 // over its density is <= 1.2131 C_TT gamma_TT, the glint's <= 1.2131 * 2 (C_G - D_G) gamma_G; the
 // diffuse lobe's weight is Kd Cs / P_D. This is a strict upper bound (not a fit), so it is
 // asserted with only a 1% margin for float rounding; it is loose in practice (see the printout).
@@ -25,11 +27,18 @@ namespace ref = hairref;
 
 namespace {
 
+// The largest ratio of a unit-height Gaussian of width w to the density of a Cauchy of scale k w
+// with the same centre, in units of w (untruncated; see above).
+double gaussianOverCauchy(double k) {
+  return 2 * std::exp(-(2 - k * k) / 2) / k;
+}
+
 double weightBound(const ref::Material& m, const HairPoint& p) {
-  const double ratio = m.cauchy ? 1.0 : 2 / std::sqrt(std::exp(1.0));
+  const double ratio = m.cauchy ? 1.0 : gaussianOverCauchy(1);
+  const double longitudinalRatio = m.cauchy ? 1.0 : gaussianOverCauchy(1 / std::sqrt(2.0));
   const double theta = p.thetaO;
   const auto longitudinal = [&](int x) {
-    return ratio * 2 * ref::longitudinalRange(m, x, theta) * m.beta[x];
+    return longitudinalRatio * 2 * ref::longitudinalRange(m, x, theta) * m.beta[x];
   };
   constexpr double kCos2Ratio = 4;
   std::array<double, ref::kLobeCount> bound{};
