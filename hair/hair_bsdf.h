@@ -19,7 +19,8 @@
 //    theta_o = 0 and part toward grazing views, where the fixed energies over-pick the wide lobes.
 //  - A Gaussian longitudinal lobe of width beta is sampled through a truncated Cauchy of scale
 //    beta / sqrt(2) rather than beta: among Cauchy densities q that is the one minimising
-//    the integral of g^2 / q, the second moment of the weight g / q.
+//    the integral of g^2 / q, the second moment of the weight g / q. Its lighter tails find a
+//    small bright light in a lobe's tail less often, which shows only without light sampling.
 #pragma once
 
 #include <algorithm>
