@@ -141,8 +141,7 @@ int main() {
   row("ISHair sample (direction + f + mixture pdf)", isReuse, isRecompute);
   row("uniform sample (direction + f)", uniReuse, uniRecompute);
   row("eval at a light direction (f + mixture pdf)", evalReuse, evalRecompute);
-  std::printf("\nISHair / uniform cost per sample (constants reused): %.2fx\n",
-              isReuse / uniReuse);
+  std::printf("\nISHair / uniform cost per sample (constants reused): %.2fx\n", isReuse / uniReuse);
   std::printf("(checksum %.6g)\n", checksum);
   return 0;
 }

@@ -38,9 +38,9 @@ constexpr Resolution kResolutions[] = {{1280, 720}, {640, 360}};
 
 // Bytes one shading point of a CurveStrip grid holds in reyes::ShadingGrid: the input arrays
 // P, T, side, width, Cs, Os, strandId, the outputs Ci, Oi, and two raster vertices.
-constexpr size_t kBytesPerStripPoint =
-    3 * sizeof(shading::Vec3) + sizeof(float) + 2 * sizeof(shading::Color) + sizeof(uint32_t) +
-    2 * sizeof(shading::Color) + 2 * sizeof(reyes::RasterVertex);
+constexpr size_t kBytesPerStripPoint = 3 * sizeof(shading::Vec3) + sizeof(float) +
+                                       2 * sizeof(shading::Color) + sizeof(uint32_t) +
+                                       2 * sizeof(shading::Color) + 2 * sizeof(reyes::RasterVertex);
 
 struct Run {
   int strands = 0;
@@ -61,7 +61,8 @@ struct Run {
 // Runs argv[0] with the arguments, waits, and fails unless it exits with status 0.
 void runProgram(const std::vector<std::string>& args) {
   std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
@@ -69,7 +70,8 @@ void runProgram(const std::vector<std::string>& args) {
   int status = 0;
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::string command;
-    for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
+    for (const std::string& a : args)
+      command += (command.empty() ? "" : " ") + a;
     fail("command failed: " + command);
   }
 }
@@ -142,12 +144,14 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if ((a == "--threads" || a == "--strands" || a == "--keep") && i + 1 < argc) {
       const std::string value = argv[++i];
-      if (a == "--threads") threads = value;
-      else if (a == "--strands") strandCounts = parseList(value);
-      else keepDir = value;
+      if (a == "--threads")
+        threads = value;
+      else if (a == "--strands")
+        strandCounts = parseList(value);
+      else
+        keepDir = value;
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_reyes [--threads N] [--strands N,N,...] [--keep DIR]\n");
+      std::fprintf(stderr, "usage: bench_reyes [--threads N] [--strands N,N,...] [--keep DIR]\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -170,11 +174,11 @@ int main(int argc, char** argv) {
 
   std::printf("REYES scaling benchmark: hairgen scalp, %d segments, seed %d\n", kSegments, kSeed);
   std::printf("machine: %s\n", app::machineDescription().c_str());
-  std::printf("threads: %s\n\n",
-              threads.empty()
-                  ? ("all cores (" + std::to_string(std::thread::hardware_concurrency()) + ")")
-                        .c_str()
-                  : threads.c_str());
+  std::printf(
+      "threads: %s\n\n",
+      threads.empty()
+          ? ("all cores (" + std::to_string(std::thread::hardware_concurrency()) + ")").c_str()
+          : threads.c_str());
   std::fflush(stdout);
 
   std::vector<Run> runs;
@@ -192,8 +196,8 @@ int main(int argc, char** argv) {
         writeWithFormat(full, scene, r);
       }
       const fs::path stats = dir / (tag + ".json");
-      std::vector<std::string> args = {render, "-q", "-o", (dir / (tag + ".exr")).string(),
-                                       "--stats", stats.string()};
+      std::vector<std::string> args = {
+          render, "-q", "-o", (dir / (tag + ".exr")).string(), "--stats", stats.string()};
       if (!threads.empty()) args.insert(args.end(), {"--threads", threads});
       args.push_back(scene.string());
       std::fprintf(stderr, "rendering %d strands at %s ...\n", strands, resolutionText(r).c_str());
@@ -215,21 +219,22 @@ int main(int argc, char** argv) {
               "diced MB");
   for (const Run& run : runs) {
     const double micropolygons = run.get("micropolygons");
-    std::printf("%8d %9s %7.0f %10.0f %10.0f %10.0f %8.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f "
-                "%8.1f %8.1f %9.1f %10.1f\n",
-                run.strands, resolutionText(run.resolution).c_str(), run.get("grids"),
-                micropolygons, run.get("micropolygon_bucket_visits"), run.get("shading_points"),
-                run.get("wall_seconds"), run.get("parse"), run.get("dice"), run.get("shade"),
-                run.get("hide"), run.get("filter"), run.get("write"),
-                run.get("peak_rss_bytes") / 1e6, run.loadPeakBytes / 1e6,
-                (run.get("peak_rss_bytes") - run.loadPeakBytes) / 1e6,
-                micropolygons * kBytesPerStripPoint / 1e6);
+    std::printf(
+        "%8d %9s %7.0f %10.0f %10.0f %10.0f %8.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f "
+        "%8.1f %8.1f %9.1f %10.1f\n",
+        run.strands, resolutionText(run.resolution).c_str(), run.get("grids"), micropolygons,
+        run.get("micropolygon_bucket_visits"), run.get("shading_points"), run.get("wall_seconds"),
+        run.get("parse"), run.get("dice"), run.get("shade"), run.get("hide"), run.get("filter"),
+        run.get("write"), run.get("peak_rss_bytes") / 1e6, run.loadPeakBytes / 1e6,
+        (run.get("peak_rss_bytes") - run.loadPeakBytes) / 1e6,
+        micropolygons * kBytesPerStripPoint / 1e6);
   }
-  std::printf("\ndice/shade/hide/filter are summed over threads. load MB: peak of the same render "
-              "cropped to one bucket (shared libraries, about 135 MB, and the parsed scene);\n"
-              "render MB = peak - load: what rendering holds. diced MB = micropolygons x %zu "
-              "bytes per CurveStrip shading point (reyes/grid.h): the whole diced scene at once\n",
-              kBytesPerStripPoint);
+  std::printf(
+      "\ndice/shade/hide/filter are summed over threads. load MB: peak of the same render "
+      "cropped to one bucket (shared libraries, about 135 MB, and the parsed scene);\n"
+      "render MB = peak - load: what rendering holds. diced MB = micropolygons x %zu "
+      "bytes per CurveStrip shading point (reyes/grid.h): the whole diced scene at once\n",
+      kBytesPerStripPoint);
 
   const auto find = [&](int strands, Resolution r) -> const Run* {
     for (const Run& run : runs)
@@ -261,7 +266,9 @@ int main(int argc, char** argv) {
                 a->get("micropolygons") * kBytesPerStripPoint / 1e6);
   }
 
-  if (keepDir.empty()) fs::remove_all(dir);
-  else std::printf("\nscenes, images and stats kept in %s\n", dir.c_str());
+  if (keepDir.empty())
+    fs::remove_all(dir);
+  else
+    std::printf("\nscenes, images and stats kept in %s\n", dir.c_str());
   return 0;
 }

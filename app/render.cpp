@@ -76,12 +76,9 @@ struct Overrides {
 Overrides readOverrides(const ParsedOptions& opts) {
   Overrides o;
   if (opts.has("--threads")) o.threads = static_cast<int>(opts.integer("--threads", 0, 1, 1024));
-  if (opts.has("--samples"))
-    o.samples = static_cast<int>(opts.integer("--samples", 0, 1, 1 << 20));
-  if (opts.has("--max-depth"))
-    o.maxDepth = static_cast<int>(opts.integer("--max-depth", 0, 1, 64));
-  if (opts.has("--seed"))
-    o.seed = static_cast<uint64_t>(opts.integer("--seed", 0, 0, INT64_MAX));
+  if (opts.has("--samples")) o.samples = static_cast<int>(opts.integer("--samples", 0, 1, 1 << 20));
+  if (opts.has("--max-depth")) o.maxDepth = static_cast<int>(opts.integer("--max-depth", 0, 1, 64));
+  if (opts.has("--seed")) o.seed = static_cast<uint64_t>(opts.integer("--seed", 0, 0, INT64_MAX));
   if (opts.has("--strategy")) o.strategy = opts.choice("--strategy", {"mis", "light", "bsdf"}, "");
   if (opts.has("--bsdf-sampling"))
     o.bsdfSampling = opts.choice("--bsdf-sampling", {"importance", "uniform"}, "");

@@ -107,8 +107,8 @@ class Sanitizer {
 
  private:
   void reject(std::string_view name, float fallback) {
-    out_.push_back({true, std::string(name) + " is not a finite number; using " +
-                              formatNumber(fallback)});
+    out_.push_back(
+        {true, std::string(name) + " is not a finite number; using " + formatNumber(fallback)});
   }
   void warn(std::string_view name, float value, float clamped) {
     out_.push_back({false, std::string(name) + " = " + formatNumber(value) +
@@ -124,7 +124,9 @@ constexpr float kMaxShift = 45.0f;
 
 }  // namespace
 
-std::span<const HairParameterInfo> hairParameterInfo() { return kInfo; }
+std::span<const HairParameterInfo> hairParameterInfo() {
+  return kInfo;
+}
 
 const HairParameterInfo* findHairParameter(std::string_view name) {
   for (const HairParameterInfo& info : kInfo)
@@ -199,8 +201,10 @@ std::vector<HairParameterMessage> sanitizeHairParameters(HairParameters& p) {
                               float lo, float hi) {
     if (!field && (derived < lo || derived > hi)) {
       field = std::clamp(derived, lo, hi);
-      messages.push_back({false, std::string(name) + " derived from the R lobe is out of range; "
-                                                     "clamped to " + formatNumber(*field)});
+      messages.push_back({false, std::string(name) +
+                                     " derived from the R lobe is out of range; "
+                                     "clamped to " +
+                                     formatNumber(*field)});
     }
   };
   pinDerived(p.betaTT, p.resolvedBetaTT(), "betaTT", kMinWidth, kMaxWidth);

@@ -57,8 +57,7 @@ const HairParameterInfo* findHairParameter(std::string_view name);
 // string on success, or why the value was not taken (the parameter keeps its previous value).
 std::string setHairParameter(HairParameters& params, std::string_view name,
                              std::span<const float> values);
-std::string setHairParameter(HairParameters& params, std::string_view name,
-                             std::string_view value);
+std::string setHairParameter(HairParameters& params, std::string_view name, std::string_view value);
 
 struct HairParameterMessage {
   bool isError;  // an error means the value was rejected and the default used instead

@@ -15,7 +15,8 @@ Matrix multiply(const Matrix& a, const Matrix& b) {
   Matrix r{};
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) r[i * 4 + j] += a[i * 4 + k] * b[k * 4 + j];
+      for (int k = 0; k < 4; ++k)
+        r[i * 4 + j] += a[i * 4 + k] * b[k * 4 + j];
   return r;
 }
 
@@ -29,7 +30,9 @@ int standardStep(std::string_view name) {
 
 }  // namespace
 
-CurveBasis CurveBasis::bezier() { return *named("bezier"); }
+CurveBasis CurveBasis::bezier() {
+  return *named("bezier");
+}
 
 std::optional<CurveBasis> CurveBasis::named(std::string_view name) {
   const std::optional<rib::Basis> basis = rib::standardBasis(name);
@@ -37,6 +40,8 @@ std::optional<CurveBasis> CurveBasis::named(std::string_view name) {
   return CurveBasis{basis->matrix, standardStep(name)};
 }
 
-std::array<float, 16> CurveBasis::toBezier() const { return multiply(kInverseBezier, matrix); }
+std::array<float, 16> CurveBasis::toBezier() const {
+  return multiply(kInverseBezier, matrix);
+}
 
 }  // namespace reyes

@@ -17,7 +17,7 @@ struct Camera {
   int xResolution = 640, yResolution = 480;
   float pixelAspect = 1;
   ProjectionType projection = ProjectionType::Orthographic;
-  float fovDegrees = 90;                           // perspective: on the shorter screen axis
+  float fovDegrees = 90;                            // perspective: on the shorter screen axis
   std::array<float, 4> screenWindow{-1, 1, -1, 1};  // left, right, bottom, top
   std::array<float, 4> cropWindow{0, 1, 0, 1};      // xmin, xmax, ymin, ymax in [0, 1]
   float nearClip = 1e-10f, farClip = 1e30f;

@@ -50,7 +50,6 @@ PrimvarClass canonical(PrimvarClass storage) {
   return storage;
 }
 
-
 template <typename T>
 constexpr int kComponents = std::is_same_v<T, float> ? 1 : 3;
 
@@ -542,7 +541,8 @@ uint32_t spreadBits(uint32_t v) {
 
 void CurvesData::orderSpatially() {
   Bound3 all;
-  for (const Curve& c : curves_) all.extend(0.5f * (c.bound.lo + c.bound.hi));
+  for (const Curve& c : curves_)
+    all.extend(0.5f * (c.bound.lo + c.bound.hi));
   const Vec3 extent = all.hi - all.lo;
   const auto cell = [](float x, float lo, float size) {
     const float t = size > 0 ? (x - lo) / size : 0.0f;
@@ -558,7 +558,8 @@ void CurvesData::orderSpatially() {
   }
   std::sort(keyed.begin(), keyed.end());  // ties by index: deterministic
   spatialOrder_.resize(keyed.size());
-  for (size_t i = 0; i < keyed.size(); ++i) spatialOrder_[i] = keyed[i].second;
+  for (size_t i = 0; i < keyed.size(); ++i)
+    spatialOrder_[i] = keyed[i].second;
 }
 
 SegmentPoint CurvesData::locate(size_t curveIndex, float v) const {

@@ -38,10 +38,10 @@ struct ShadingGrid {
 
   // Inputs, one per shading point, in camera space.
   std::vector<Vec3> P;
-  std::vector<Vec3> N;         // Surface: unit shading normal (front side)
-  std::vector<Vec3> T;         // CurveStrip: unit tangent, root to tip
-  std::vector<Vec3> side;      // CurveStrip: unit direction across the ribbon
-  std::vector<float> width;    // CurveStrip: diameter
+  std::vector<Vec3> N;       // Surface: unit shading normal (front side)
+  std::vector<Vec3> T;       // CurveStrip: unit tangent, root to tip
+  std::vector<Vec3> side;    // CurveStrip: unit direction across the ribbon
+  std::vector<float> width;  // CurveStrip: diameter
   std::vector<Color> Cs, Os;
   std::vector<uint32_t> strandId;  // CurveStrip: the curve's index within its Curves request
 
@@ -68,7 +68,6 @@ struct ShadingGrid {
 // The raster vertices of a shaded grid (grid.raster's contents). Vertices outside (near, far]
 // are Clipped; non-finite positions or shading make them NonFinite. Micropolygons sharing an
 // edge see bit-identical corners.
-void projectToRaster(const Camera& camera, const ShadingGrid& grid,
-                     std::vector<RasterVertex>& out);
+void projectToRaster(const Camera& camera, const ShadingGrid& grid, std::vector<RasterVertex>& out);
 
 }  // namespace reyes

@@ -259,10 +259,10 @@ bool backFacingOneSided(const Camera& camera, const ShadingGrid& grid, const Qua
   if (grid.kind != GridKind::Surface || !grid.attributes || grid.attributes->sides != 1)
     return false;
   Vec3 n;
-  for (const size_t v : q.shading) n += grid.N[v];
-  const Vec3 viewRay = camera.projection == ProjectionType::Perspective
-                           ? grid.P[q.shading[0]]
-                           : Vec3{0, 0, 1};
+  for (const size_t v : q.shading)
+    n += grid.N[v];
+  const Vec3 viewRay =
+      camera.projection == ProjectionType::Perspective ? grid.P[q.shading[0]] : Vec3{0, 0, 1};
   return dot(n, viewRay) > 0;
 }
 

@@ -115,7 +115,6 @@ class BucketHider {
     Color ci, oi;
   };
 
-
   // A sample's composite.
   struct SampleValue {
     Color color;
@@ -175,7 +174,7 @@ class BucketHider {
   std::vector<int> dirtyPixels_;
   float bucketCutoff_;
 
-  std::vector<RasterVertex> scratchRaster_;  // for grids the driver has not projected
+  std::vector<RasterVertex> scratchRaster_;            // for grids the driver has not projected
   const std::vector<RasterVertex>* raster_ = nullptr;  // the grid being hidden
   HiderStats stats_;
 };

@@ -123,7 +123,6 @@ struct MeshCounts {
   }
 };
 
-
 // A primitive variable of three-component elements, checked and unpacked.
 template <typename T>
 struct Primvar {

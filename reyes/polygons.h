@@ -12,8 +12,8 @@
 #include <span>
 
 #include "reyes/attributes.h"
-#include "reyes/primvar.h"
 #include "reyes/parametric_surface.h"
+#include "reyes/primvar.h"
 #include "shading/transform.h"
 
 namespace reyes {

@@ -28,9 +28,13 @@ struct Color {
   bool isFinite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }
 };
 
-constexpr Color operator*(float s, Color c) { return c * s; }
+constexpr Color operator*(float s, Color c) {
+  return c * s;
+}
 
 // Rec. 709 luminance of linear RGB.
-constexpr float luminance(Color c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+constexpr float luminance(Color c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 }  // namespace shading

@@ -31,8 +31,8 @@ inline std::vector<QuadratureNode> gaussLegendre(int n, double a, double b) {
       x -= step;
       if (std::abs(step) < 1e-16) break;
     }
-    rule.push_back({0.5 * (a + b) + 0.5 * (b - a) * x,
-                    (b - a) / ((1 - x * x) * derivative * derivative)});
+    rule.push_back(
+        {0.5 * (a + b) + 0.5 * (b - a) * x, (b - a) / ((1 - x * x) * derivative * derivative)});
   }
   return rule;
 }

@@ -38,7 +38,8 @@ struct Matrix4 {
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) {
         float s = 0;
-        for (int k = 0; k < 4; ++k) s += a(i, k) * b(k, j);
+        for (int k = 0; k < 4; ++k)
+          s += a(i, k) * b(k, j);
         r(i, j) = s;
       }
     return r;
@@ -64,7 +65,8 @@ struct Matrix4 {
   Matrix4 transposed() const {
     Matrix4 t;
     for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) t(i, j) = (*this)(j, i);
+      for (int j = 0; j < 4; ++j)
+        t(i, j) = (*this)(j, i);
     return t;
   }
   // The inverse, or false when the matrix is singular.
@@ -107,17 +109,21 @@ inline bool Matrix4::inverse(Matrix4& out) const {
       if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
     if (!(std::abs(a[pivot][col]) > 1e-300)) return false;
     if (pivot != col)
-      for (int j = 0; j < 8; ++j) std::swap(a[col][j], a[pivot][j]);
+      for (int j = 0; j < 8; ++j)
+        std::swap(a[col][j], a[pivot][j]);
     const double inv = 1 / a[col][col];
-    for (int j = 0; j < 8; ++j) a[col][j] *= inv;
+    for (int j = 0; j < 8; ++j)
+      a[col][j] *= inv;
     for (int r = 0; r < 4; ++r) {
       if (r == col) continue;
       const double f = a[r][col];
-      for (int j = 0; j < 8; ++j) a[r][j] -= f * a[col][j];
+      for (int j = 0; j < 8; ++j)
+        a[r][j] -= f * a[col][j];
     }
   }
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) out(i, j) = static_cast<float>(a[i][j + 4]);
+    for (int j = 0; j < 4; ++j)
+      out(i, j) = static_cast<float>(a[i][j + 4]);
   return true;
 }
 

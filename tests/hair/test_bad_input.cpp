@@ -88,14 +88,24 @@ std::vector<BadMaterial> badMaterials() {
 
 std::vector<Vec3> badDirections() {
   return {
-      {1, 0, 0},          {-1, 0, 0},  // exactly along the tangent, theta = +-90 degrees
-      {0, 0, 0},                       // zero vector
-      {kNaN, kNaN, kNaN}, {kNaN, 0, 1},    {0, kNaN, 0},    {kInf, 0, 0},    {0, kInf, -kInf},
-      {1, 1e-30f, 0},     {-1, 0, 1e-30f},  // within float rounding of the poles
-      {0, 1, 0},          {0, -1, 0},       // phi = 0 and phi = pi exactly
-      {0, 0, 1},          {0, 0, -1},      {0.6f, 0.8f, 0}, {1e-20f, -1, 0},  // phi = +-pi with the
-                                                                              // tiniest theta
-      {3, 4, 0},                                                              // not unit length
+      {1, 0, 0},
+      {-1, 0, 0},  // exactly along the tangent, theta = +-90 degrees
+      {0, 0, 0},   // zero vector
+      {kNaN, kNaN, kNaN},
+      {kNaN, 0, 1},
+      {0, kNaN, 0},
+      {kInf, 0, 0},
+      {0, kInf, -kInf},
+      {1, 1e-30f, 0},
+      {-1, 0, 1e-30f},  // within float rounding of the poles
+      {0, 1, 0},
+      {0, -1, 0},  // phi = 0 and phi = pi exactly
+      {0, 0, 1},
+      {0, 0, -1},
+      {0.6f, 0.8f, 0},
+      {1e-20f, -1, 0},  // phi = +-pi with the
+                        // tiniest theta
+      {3, 4, 0},        // not unit length
   };
 }
 

@@ -51,7 +51,8 @@ struct InProcessRender {
 };
 
 // Loads RIB text and renders it in this process. `overrides` as for the command line.
-inline InProcessRender renderRib(const std::string& rib, const reyes::OptionOverrides& overrides = {},
+inline InProcessRender renderRib(const std::string& rib,
+                                 const reyes::OptionOverrides& overrides = {},
                                  const std::string& sourceName = "test.rib") {
   InProcessRender r;
   reyes::rib::Diagnostics diag;
@@ -77,7 +78,8 @@ inline InProcessRender renderFile(const std::string& path,
 
 inline std::string quoted(const std::string& s) {
   std::string out = "'";
-  for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  for (const char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
 

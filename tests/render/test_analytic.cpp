@@ -50,8 +50,8 @@ int interiorHoles(const reyes::Framebuffer& fb, double radiusPixels, std::string
       const float a = fb.at(x, y).a;
       if (a != 1.0f) {
         ++holes;
-        if (holes <= 10) where += " (" + std::to_string(x) + "," + std::to_string(y) + ")=" +
-                                  std::to_string(a);
+        if (holes <= 10)
+          where += " (" + std::to_string(x) + "," + std::to_string(y) + ")=" + std::to_string(a);
       }
     }
   return holes;
@@ -175,23 +175,28 @@ std::string strandScene(const std::string& basis, float width, const std::string
   if (basis == "linear") {
     curves = "Curves \"linear\" [2] \"nonperiodic\" \"P\" [12 32.3 5  52 32.3 5]";
   } else if (basis == "bezier") {
-    curves = "Basis \"bezier\" 3 \"bezier\" 3\n"
-             "Curves \"cubic\" [4] \"nonperiodic\" \"P\" "
-             "[12 32.3 5  25.3333 32.3 5  38.6667 32.3 5  52 32.3 5]";
+    curves =
+        "Basis \"bezier\" 3 \"bezier\" 3\n"
+        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" "
+        "[12 32.3 5  25.3333 32.3 5  38.6667 32.3 5  52 32.3 5]";
   } else {  // b-spline: a uniform collinear control polygon; the segment spans P1+..P2 thirds
     // Control points a, a+d, a+2d, a+3d give a curve from a+d to a+2d: a = -28, d = 40.
-    curves = "Basis \"b-spline\" 1 \"b-spline\" 1\n"
-             "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-28 32.3 5  12 32.3 5  52 32.3 5  92 32.3 5]";
+    curves =
+        "Basis \"b-spline\" 1 \"b-spline\" 1\n"
+        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-28 32.3 5  12 32.3 5  52 32.3 5  92 32.3 5]";
   }
   return "version 3.04\nFormat 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
-         "ShadingRate " + shadingRate + "\nProjection \"orthographic\"\nScreenWindow 0 64 0 64\n"
-         "WorldBegin\nColor [1 1 1]\nSurface \"constant\"\n" + curves +
-         " \"constantwidth\" [" + std::to_string(width) + "]\nWorldEnd\n";
+         "ShadingRate " +
+         shadingRate +
+         "\nProjection \"orthographic\"\nScreenWindow 0 64 0 64\n"
+         "WorldBegin\nColor [1 1 1]\nSurface \"constant\"\n" +
+         curves + " \"constantwidth\" [" + std::to_string(width) + "]\nWorldEnd\n";
 }
 
 double alphaSum(const reyes::Framebuffer& fb) {
   double sum = 0;
-  for (const reyes::Pixel& p : fb.pixels()) sum += p.a;
+  for (const reyes::Pixel& p : fb.pixels())
+    sum += p.a;
   return sum;
 }
 
@@ -252,14 +257,15 @@ TEST_CASE("Sides 1 hides the back of a surface, Sides 2 shows it", "[render][ana
   // front is outside. From outside, the front is seen with either setting.
   const auto scene = [](const std::string& sides, float distance) {
     return "version 3.04\nFormat 16 16 1\nPixelSamples 2 2\nPixelFilter \"box\" 1 1\n"
-           "Projection \"perspective\" \"fov\" [60]\nWorldBegin\nSides " + sides +
-           "\nTranslate 0 0 " + std::to_string(distance) +
+           "Projection \"perspective\" \"fov\" [60]\nWorldBegin\nSides " +
+           sides + "\nTranslate 0 0 " + std::to_string(distance) +
            "\nSurface \"constant\"\nSphere 5 -5 5 360\nWorldEnd\n";
   };
   const auto meanAlpha = [](const rtest::InProcessRender& r) {
     double sum = 0;
     for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 16; ++x) sum += r.image.at(x, y).a;
+      for (int x = 0; x < 16; ++x)
+        sum += r.image.at(x, y).a;
     return sum / 256;
   };
   const auto insideOneSided = renderRib(scene("1", 0));
@@ -281,8 +287,10 @@ TEST_CASE("a subdivision cube has no pinholes between its faces", "[render][anal
   for (const char* rate : {"0.25", "1", "4"}) {
     INFO("ShadingRate " << rate);
     const std::string rib =
-        std::string("version 3.04\nFormat 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
-                    "ShadingRate ") + rate +
+        std::string(
+            "version 3.04\nFormat 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+            "ShadingRate ") +
+        rate +
         "\nProjection \"perspective\" \"fov\" [40]\nWorldBegin\nTranslate 0 0 4\n"
         "Rotate 30 1 1 0\nSurface \"matte\"\n"
         "SubdivisionMesh \"catmull-clark\" [4 4 4 4 4 4] "

@@ -51,7 +51,8 @@ TEST_CASE("render: a good scene exits 0 and writes a valid EXR", "[render][cli]"
   CHECK(image.spec.height == 64);
   CHECK(image.spec.nchannels == 5);  // R G B A Z
   CHECK(image.spec.format == OIIO::TypeDesc::FLOAT);
-  for (const float v : image.pixels) CHECK(std::isfinite(v));
+  for (const float v : image.pixels)
+    CHECK(std::isfinite(v));
   // Centre pixel: the sphere's front, facing the light: Kd*Cs with the box filter and a
   // 1-pixel-wide sample span.
   const size_t centre = (32 * 64 + 32) * 5;
@@ -59,7 +60,8 @@ TEST_CASE("render: a good scene exits 0 and writes a valid EXR", "[render][cli]"
   CHECK(image.pixels[centre + 2] == Approx(0.8f).epsilon(0.02));
   // No temporary files left beside the output.
   int files = 0;
-  for (const auto& e : rtest::fs::directory_iterator(dir.path())) files += e.is_regular_file();
+  for (const auto& e : rtest::fs::directory_iterator(dir.path()))
+    files += e.is_regular_file();
   CHECK(files == 2);  // good.rib and out.exr
 }
 
@@ -74,8 +76,9 @@ TEST_CASE("render: -o overrides Display", "[render][cli]") {
   CHECK_FALSE(rtest::fs::exists("display.exr"));
 
   // Without -o, Display is used (relative to the working directory).
-  const auto d = rtest::run("sh", "-c " + quoted("cd " + quoted(dir.path().string()) + " && " +
-                                                  quoted(RENDER_PATH) + " -q good.rib"),
+  const auto d = rtest::run("sh",
+                            "-c " + quoted("cd " + quoted(dir.path().string()) + " && " +
+                                           quoted(RENDER_PATH) + " -q good.rib"),
                             dir);
   INFO(d.err);
   CHECK(d.status == 0);
@@ -91,13 +94,12 @@ TEST_CASE("render: scene errors exit 1 with FILE:LINE:COL and write nothing", "[
   };
   const Case cases[] = {
       {"bad number on line 3",
-       "version 3.04\nFormat 32 32 1\nPixelSamples 4 4x\nWorldBegin\nWorldEnd\n", ":3:16: error:",
-       "4x"},
-      {"unknown request",
-       "version 3.04\nFormat 32 32 1\n  Frobnicate 1 2\nWorldBegin\nWorldEnd\n", ":3:3: error:",
-       "Frobnicate"},
-      {"invalid Format", "version 3.04\nFormat -5 32 1\nWorldBegin\nWorldEnd\n", ":2:1: error:",
-       "Format"},
+       "version 3.04\nFormat 32 32 1\nPixelSamples 4 4x\nWorldBegin\nWorldEnd\n",
+       ":3:16: error:", "4x"},
+      {"unknown request", "version 3.04\nFormat 32 32 1\n  Frobnicate 1 2\nWorldBegin\nWorldEnd\n",
+       ":3:3: error:", "Frobnicate"},
+      {"invalid Format", "version 3.04\nFormat -5 32 1\nWorldBegin\nWorldEnd\n",
+       ":2:1: error:", "Format"},
       {"number out of range",
        "version 3.04\nFormat 32 32 1\nPixelSamples 1e999 2\nWorldBegin\nWorldEnd\n",
        ":3:14: error:", "1e999"},
@@ -142,7 +144,7 @@ TEST_CASE("render: bad command-line use exits 2", "[render][cli]") {
            "--crop 0 1 0" + o + quoted(scene),
            "--strategy best" + o + quoted(scene),
            "--samples 0" + o + quoted(scene),
-           o,  // no scene
+           o,                                        // no scene
            o + quoted(scene) + " " + quoted(scene),  // two scenes
            std::string("-o"),
        }) {
@@ -170,8 +172,9 @@ TEST_CASE("render: --crop renders only the crop window", "[render][cli]") {
   TempDir dir;
   const std::string out = dir.file("crop.exr"), full = dir.file("full.exr");
   const std::string scene = goodScene(dir);
-  REQUIRE(runRender("-q --crop 0.25 0.75 0 0.5 -o " + quoted(out) + " " + quoted(scene), dir)
-              .status == 0);
+  REQUIRE(
+      runRender("-q --crop 0.25 0.75 0 0.5 -o " + quoted(out) + " " + quoted(scene), dir).status ==
+      0);
   REQUIRE(runRender("-q -o " + quoted(full) + " " + quoted(scene), dir).status == 0);
   const auto c = rtest::readImage(out), f = rtest::readImage(full);
   REQUIRE(c.ok);
@@ -252,7 +255,8 @@ TEST_CASE("render: --stats writes every key of interface.md §5 with sane values
   CHECK(jsonNumber(json, "nonfinite_samples") == 0);
   CHECK(jsonNumber(json, "peak_rss_bytes") > 1e6);
   CHECK(jsonNumber(json, "peak_rss_bytes") < 64e9);
-  for (const char* phase : {"parse", "write"}) CHECK(jsonNumber(json, phase) <= wall);
+  for (const char* phase : {"parse", "write"})
+    CHECK(jsonNumber(json, phase) <= wall);
   // The phases in the worker threads are summed over threads.
   for (const char* phase : {"dice", "shade", "hide", "filter"})
     CHECK(jsonNumber(json, phase) <= 2 * wall + 0.01);

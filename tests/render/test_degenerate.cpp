@@ -13,28 +13,37 @@ const char* kHeader =
     "Projection \"perspective\" \"fov\" [40]\nWorldBegin\nSurface \"hair\"\nColor [0.5 0.4 0.3]\n";
 
 // Valid but degenerate: line numbers below are those of the text (kHeader has 9 lines).
-const char* kDegenerate =
-    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 5  1 0 5] \"constantwidth\" [0]\n"  // 10
-    "Curves \"linear\" [3 2] \"nonperiodic\" \"P\" [-1 0.5 5  -1 0.5 5  1 0.5 5   0 -0.5 5  0 -0.5 5]"
-    " \"constantwidth\" [0.05]\n"                                                              // 11
-    "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [0 1 5  0 1 5  0 1 5  0 1 5] \"constantwidth\" [0.05]\n"  // 12
-    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.2 -1  0 -0.2 3] \"constantwidth\" [0.05]\n"  // 13
-    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0  0.3 0.3 4] \"constantwidth\" [0.05]\n"      // 14
-    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [1e38 0 5  -1e38 0 5] \"constantwidth\" [0.05]\n"   // 15
-    "Basis \"b-spline\" 1 \"b-spline\" 1\n"                                                        // 16
-    "Curves \"cubic\" [12] \"nonperiodic\" \"P\" [0.01 0 5  -0.005 0.00866 5.01  -0.005 -0.00866 5.02"
-    "  0.01 0 5.03  -0.005 0.00866 5.04  -0.005 -0.00866 5.05  0.01 0 5.06  -0.005 0.00866 5.07"
-    "  -0.005 -0.00866 5.08  0.01 0 5.09  -0.005 0.00866 5.10  -0.005 -0.00866 5.11]"
-    " \"constantwidth\" [0.02]\n"                                                                  // 17
-    "Basis \"bezier\" 3 \"bezier\" 3\n"                                                            // 18
-    "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-0.5 -0.6 5  0.5 -0.6 5  -0.5 -0.6 5  0.5 -0.6 5]"
-    " \"constantwidth\" [0.03]\n"                                                                  // 19: cusps
-    "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 -1 5  1 -1 5] \"varying float width\" [0.1 -0.1]\n"  // 20
-    "WorldEnd\n";
+const char*
+    kDegenerate =
+        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 5  1 0 5] \"constantwidth\" [0]\n"  // 10
+        "Curves \"linear\" [3 2] \"nonperiodic\" \"P\" [-1 0.5 5  -1 0.5 5  1 0.5 5   0 -0.5 5  0 "
+        "-0.5 5]"
+        " \"constantwidth\" [0.05]\n"  // 11
+        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [0 1 5  0 1 5  0 1 5  0 1 5] \"constantwidth\" "
+        "[0.05]\n"  // 12
+        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.2 -1  0 -0.2 3] \"constantwidth\" "
+        "[0.05]\n"  // 13
+        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0  0.3 0.3 4] \"constantwidth\" [0.05]\n"  // 14
+        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [1e38 0 5  -1e38 0 5] \"constantwidth\" "
+        "[0.05]\n"                               // 15
+        "Basis \"b-spline\" 1 \"b-spline\" 1\n"  // 16
+        "Curves \"cubic\" [12] \"nonperiodic\" \"P\" [0.01 0 5  -0.005 0.00866 5.01  -0.005 "
+        "-0.00866 5.02"
+        "  0.01 0 5.03  -0.005 0.00866 5.04  -0.005 -0.00866 5.05  0.01 0 5.06  -0.005 0.00866 5.07"
+        "  -0.005 -0.00866 5.08  0.01 0 5.09  -0.005 0.00866 5.10  -0.005 -0.00866 5.11]"
+        " \"constantwidth\" [0.02]\n"        // 17
+        "Basis \"bezier\" 3 \"bezier\" 3\n"  // 18
+        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-0.5 -0.6 5  0.5 -0.6 5  -0.5 -0.6 5  0.5 "
+        "-0.6 5]"
+        " \"constantwidth\" [0.03]\n"  // 19: cusps
+        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 -1 5  1 -1 5] \"varying float width\" "
+        "[0.1 -0.1]\n"  // 20
+        "WorldEnd\n";
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+    ++n;
   return n;
 }
 
@@ -63,7 +72,8 @@ TEST_CASE("degenerate strands render without non-finite pixels", "[render][degen
     checkImage(r.image);
     CHECK(r.stats.shading.nonfiniteResults == 0);
     CHECK(r.stats.shading.lighting.nonfiniteSamples == 0);
-    CHECK(r.stats.hider.nonFinite + r.stats.hider.nonFiniteSamples + r.stats.hider.nonFinitePixels ==
+    CHECK(r.stats.hider.nonFinite + r.stats.hider.nonFiniteSamples +
+              r.stats.hider.nonFinitePixels ==
           0);
     // Each bad strand reported exactly once, at its request.
     CHECK(count(r.messages, "degen.rib:11:1: warning:") == 1);  // the zero-length second curve
@@ -73,7 +83,8 @@ TEST_CASE("degenerate strands render without non-finite pixels", "[render][degen
     // The good part of the strand with a zero-length segment (line 11) is drawn: y = 0.5 at
     // z = 5 is raster row 32 - 0.1 / tan(20 deg) * 32 = 23.2.
     double alphaRow = 0;
-    for (int x = 0; x < 64; ++x) alphaRow += r.image.at(x, 23).a;
+    for (int x = 0; x < 64; ++x)
+      alphaRow += r.image.at(x, 23).a;
     CHECK(alphaRow > 1);
   }
 }
@@ -110,9 +121,9 @@ TEST_CASE("degenerate strands: --stats reports nonfinite_samples", "[render][deg
   const std::string scene = dir.file("degen.rib"), out = dir.file("degen.exr"),
                     stats = dir.file("stats.json");
   rtest::writeText(scene, std::string(kHeader) + kDegenerate);
-  const auto r = rtest::runRender(
-      "-q --stats " + rtest::quoted(stats) + " -o " + rtest::quoted(out) + " " + rtest::quoted(scene),
-      dir);
+  const auto r = rtest::runRender("-q --stats " + rtest::quoted(stats) + " -o " +
+                                      rtest::quoted(out) + " " + rtest::quoted(scene),
+                                  dir);
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string json = rtest::readText(stats);
@@ -121,7 +132,8 @@ TEST_CASE("degenerate strands: --stats reports nonfinite_samples", "[render][deg
   CHECK(std::stoull(m[1]) == 0);
   const auto image = rtest::readImage(out);
   REQUIRE(image.ok);
-  for (const float v : image.pixels) REQUIRE(std::isfinite(v));  // Z: largest float, not inf
+  for (const float v : image.pixels)
+    REQUIRE(std::isfinite(v));  // Z: largest float, not inf
 }
 
 TEST_CASE("single-point linear strands are errors, reported once each", "[render][degenerate]") {
@@ -141,7 +153,8 @@ TEST_CASE("single-point linear strands are errors, reported once each", "[render
   rtest::TempDir dir;
   const std::string scene = dir.file("single.rib"), out = dir.file("out.exr");
   rtest::writeText(scene, rib);
-  const auto cli = rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
+  const auto cli =
+      rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
   CHECK(cli.status == 1);
   CHECK_FALSE(rtest::fs::exists(out));
 }
@@ -164,7 +177,8 @@ TEST_CASE("points that overflow after the transform are rejected, not rendered",
   rtest::TempDir dir;
   const std::string scene = dir.file("overflow.rib"), out = dir.file("out.exr");
   rtest::writeText(scene, rib);
-  const auto cli = rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
+  const auto cli =
+      rtest::runRender("-q -o " + rtest::quoted(out) + " " + rtest::quoted(scene), dir);
   CHECK(cli.status == 1);
   CHECK_FALSE(rtest::fs::exists(out));
 }
@@ -177,7 +191,8 @@ TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
       "version 3.04\nFormat 32 32 1\nPixelSamples 2 2\nShadingRate 1\nProjection \"orthographic\"\n"
       "WorldBegin\nSurface \"hair\"\n"
       "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.5 0  0 0.5 0] \"constantwidth\" [0.1]\n"
-      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0.5 -0.5 -2  0.5 0.5 2] \"constantwidth\" [0.1]\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0.5 -0.5 -2  0.5 0.5 2] \"constantwidth\" "
+      "[0.1]\n"
       "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1e30 0 3  1e30 0 3] \"constantwidth\" [1e30]\n"
       "WorldEnd\n";
   const auto r = rtest::renderRib(rib, {}, "huge.rib");
@@ -197,8 +212,7 @@ TEST_CASE("a huge but finite strand and a strand at the eye render finitely",
 // Same with "N" given. Surface "hair" and "constant" on the same strand work. Expected: exit 0
 // and a finite image (the scene has no light, so the matte strand is black). Run in a subprocess so
 // the crash could not take the test executable down.
-TEST_CASE("matte and default-surface curves render without crashing",
-          "[render][degenerate][cli]") {
+TEST_CASE("matte and default-surface curves render without crashing", "[render][degenerate][cli]") {
   const std::string head =
       "version 3.04\nFormat 32 32 1\nPixelSamples 2 2\nShadingRate 1\n"
       "Projection \"orthographic\"\nWorldBegin\n";
@@ -217,7 +231,8 @@ TEST_CASE("matte and default-surface curves render without crashing",
     if (r.status == 0) {
       const auto image = rtest::readImage(out);
       REQUIRE(image.ok);
-      for (const float v : image.pixels) REQUIRE(std::isfinite(v));
+      for (const float v : image.pixels)
+        REQUIRE(std::isfinite(v));
     }
   }
 }

@@ -8,8 +8,8 @@
 // and say in tests/render/references/README.md which references changed and why.
 #include <string>
 
-#include "reyes/image_output.h"
 #include "render_test_support.h"
+#include "reyes/image_output.h"
 #include "tests/reyes/image_compare.h"
 
 namespace {
