@@ -239,7 +239,9 @@ std::optional<Declaration> resolveParameterToken(std::string_view token,
     if (!declared) {
       error = parts.storageClass ? "invalid parameter declaration " + quote(token) +
                                        ": no type, and " + quote(parts.name) + " is not declared"
-                                 : "undeclared parameter " + quote(parts.name);
+                                 : "undeclared parameter " + quote(parts.name) +
+                                       " (give its type inline, as \"TYPE " +
+                                       std::string(parts.name) + "\", or Declare it)";
       return std::nullopt;
     }
     Declaration resolved = *declared;

@@ -71,7 +71,9 @@ TEST_CASE("a type without a class keeps the declared class if the type matches",
 }
 
 TEST_CASE("parameter token errors", "[rib][declarations]") {
-  CHECK(resolve("foo") == "error: undeclared parameter \"foo\"");
+  CHECK(resolve("foo") ==
+        "error: undeclared parameter \"foo\" (give its type inline, as \"TYPE foo\", or "
+        "Declare it)");
   CHECK(resolve("varying colour Cs") ==
         "error: invalid parameter declaration \"varying colour Cs\": unknown type \"colour\"");
   CHECK(resolve("colour Cs") ==

@@ -100,7 +100,8 @@ TEST_CASE("an undeclared parameter is reported and the rest are kept", "[rib][pa
   Diagnostics diag;
   ParamList params = read(R"("betaR" 5 "float betaR" 6 "colour Ctt" [1 1 1] "Kd" 1)", diag);
   CHECK(diag.str() ==
-        "p.rib:1:1: error: undeclared parameter \"betaR\"\n"
+        "p.rib:1:1: error: undeclared parameter \"betaR\" (give its type inline, as "
+        "\"TYPE betaR\", or Declare it)\n"
         "p.rib:1:27: error: invalid parameter declaration \"colour Ctt\": unknown type "
         "\"colour\"\n");
   REQUIRE(params.size() == 2);

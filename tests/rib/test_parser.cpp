@@ -237,7 +237,8 @@ TEST_CASE("Declare request errors", "[rib][parser]") {
   CHECK(messagesOf("Declare \"g\" \"uniform colour\"\nSurface \"s\" \"g\" 1") ==
         "s.rib:1:13: error: Declare: invalid declaration \"uniform colour\" for \"g\": unknown "
         "type \"colour\"\n"
-        "s.rib:2:13: error: undeclared parameter \"g\"\n");
+        "s.rib:2:13: error: undeclared parameter \"g\" (give its type inline, as \"TYPE g\", or "
+        "Declare it)\n");
   CHECK(messagesOf("Declare \"g\"") ==
         "s.rib:1:12: error: Declare: expected a string, found end of input\n");
 }
@@ -337,7 +338,8 @@ TEST_CASE("a primitive with a parameter error is dropped", "[rib][parser]") {
 TEST_CASE("other requests keep their good parameters", "[rib][parser]") {
   auto parsed = parse(R"(Surface "hair" "float betaR" 5 "Ctrt" [1 1 1] "float Kd" "x")");
   CHECK(parsed->diag.str() ==
-        "s.rib:1:32: error: undeclared parameter \"Ctrt\"\n"
+        "s.rib:1:32: error: undeclared parameter \"Ctrt\" (give its type inline, as "
+        "\"TYPE Ctrt\", or Declare it)\n"
         "s.rib:1:58: error: parameter \"Kd\": expected uniform float values, found strings\n");
   CHECK(parsed->renderer.transcript() == "Surface \"hair\" \"uniform float betaR\" [5]\n");
 }
