@@ -228,23 +228,23 @@ HairPoint HairBsdf::prepare(Vec3 wo, Color cs, uint32_t strandId) const {
   // Each lobe's directional albedo at this view; the azimuthal integral of cos(phi/2) is 4, and
   // the diffuse lobe's albedo is exactly Kd Cs.
   const float trt = longitudinalAlbedo(kTRT, p.thetaO);
-  std::array<float, kHairLobeCount> energy{4 * longitudinalAlbedo(kR, p.thetaO),
+  std::array<float, kHairLobeCount> albedo{4 * longitudinalAlbedo(kR, p.thetaO),
                                            ttAzimuthIntegral_ * longitudinalAlbedo(kTT, p.thetaO),
                                            4 * trt, glintAzimuthIntegral(p) * trt, kPi * kPi};
   float total = 0;
   for (int x = 0; x < kHairLobeCount; ++x) {
-    energy[x] *= luminance(p.color[x]);
-    total += energy[x];
+    albedo[x] *= luminance(p.color[x]);
+    total += albedo[x];
   }
   if (!(total > 0) || !std::isfinite(total)) {
     // A black material: any density will do, and TT alone covers the whole sphere.
-    energy = {0, 1, 0, 0, 0};
+    albedo = {0, 1, 0, 0, 0};
     total = 1;
   }
   float cdf = 0;
   int last = 0;
   for (int x = 0; x < kHairLobeCount; ++x) {
-    p.lobePdf[x] = energy[x] / total;
+    p.lobePdf[x] = albedo[x] / total;
     cdf += p.lobePdf[x];
     p.lobeCdf[x] = cdf;
     if (p.lobePdf[x] > 0) last = x;
