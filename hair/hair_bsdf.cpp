@@ -173,7 +173,8 @@ HairBsdf::HairBsdf(const HairParameters& params, BsdfSampling sampling)
 
   ttAzimuthIntegral_ = gaussianShape ? kSqrtTwoPi * gammaTT_ * std::erf(kPi / (kSqrtTwo * gammaTT_))
                                      : gammaTT_ * ttAzimuthNorm_;
-  const std::vector<shading::QuadratureNode> rule = shading::gaussLegendre(64, 0, 1);
+  // The same rule for every material: found once, not by every HairBsdf made.
+  static const std::vector<shading::QuadratureNode> rule = shading::gaussLegendre(64, 0, 1);
   for (int x = 0; x < 3; ++x)
     for (int k = 0; k < kLobeChoiceViews; ++k) {
       const double thetaO = kPi * (double(k) / (kLobeChoiceViews - 1) - 0.5);
