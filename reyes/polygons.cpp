@@ -12,26 +12,6 @@ namespace {
 
 using shading::Matrix4;
 
-// Values at the corners of a patch: (u, v) = (0, 0), (1, 0), (0, 1), (1, 1).
-template <typename T>
-using Corners = std::array<T, 4>;
-
-template <typename T>
-T bilerp(const Corners<T>& c, float u, float v) {
-  return (c[0] * (1 - u) + c[1] * u) * (1 - v) + (c[2] * (1 - u) + c[3] * u) * v;
-}
-
-// A value per patch corner, or one value everywhere (`perPatch` empty).
-template <typename T>
-struct CornerValues {
-  std::vector<Corners<T>> perPatch;
-  T constant;
-
-  T at(int patch, float u, float v) const {
-    return perPatch.empty() ? constant : bilerp(perPatch[patch], u, v);
-  }
-};
-
 // The patches of every face of a request, camera space.
 struct BilinearPatchSet final : ParametricSurface {
   bool isolinesAreStraight() const override { return true; }
@@ -103,87 +83,6 @@ T valueAt(const FacePoint& p, const std::vector<T>& face) {
   return sum * (1.f / n);
 }
 
-struct MeshCounts {
-  size_t faces = 0, points = 0, corners = 0;
-
-  size_t forClass(PrimvarClass storage) const {
-    switch (storage) {
-      case PrimvarClass::Constant:
-        return 1;
-      case PrimvarClass::Uniform:
-        return faces;
-      case PrimvarClass::Varying:
-      case PrimvarClass::Vertex:
-        return points;
-      case PrimvarClass::FaceVarying:
-      case PrimvarClass::FaceVertex:
-        return corners;
-    }
-    return 1;
-  }
-};
-
-// A primitive variable of three-component elements, checked and unpacked.
-template <typename T>
-struct Primvar {
-  PrimvarClass storage = PrimvarClass::Constant;
-  std::vector<T> values;
-
-  // The values at the vertices of face `face`, whose corners are `corners` starting at
-  // `firstCorner` in the request's list.
-  void gatherFace(size_t face, size_t firstCorner, std::span<const int> corners,
-                  std::vector<T>& out) const {
-    out.resize(corners.size());
-    for (size_t k = 0; k < corners.size(); ++k) {
-      switch (storage) {
-        case PrimvarClass::Constant:
-          out[k] = values[0];
-          break;
-        case PrimvarClass::Uniform:
-          out[k] = values[face];
-          break;
-        case PrimvarClass::Varying:
-        case PrimvarClass::Vertex:
-          out[k] = values[corners[k]];
-          break;
-        case PrimvarClass::FaceVarying:
-        case PrimvarClass::FaceVertex:
-          out[k] = values[firstCorner + k];
-          break;
-      }
-    }
-  }
-};
-
-// Checks `input` against the element count of its class and unpacks it into `out`. Returns an
-// error message, or an empty string; too many values is only a warning, as in RISpec.
-template <typename T>
-std::string unpack(std::string_view name, const PrimvarInput& input, const MeshCounts& counts,
-                   Primvar<T>& out, std::vector<std::string>& warnings) {
-  // Appended rather than concatenated: GCC 12 warns falsely about `"..." + std::string`.
-  std::string what = "\"";
-  what.append(name).append("\" (").append(rib::toString(input.storage)).append(")");
-  const size_t needed = counts.forClass(input.storage);
-  if (input.values.size() % 3 != 0)
-    return what + " has " + std::to_string(input.values.size()) +
-           " values, not a whole number of 3-component elements";
-  if (input.values.size() < 3 * needed)
-    return what + " needs " + std::to_string(3 * needed) + " values, has " +
-           std::to_string(input.values.size());
-  if (input.values.size() > 3 * needed)
-    warnings.push_back(what + " has " + std::to_string(input.values.size()) + " values; " +
-                       std::to_string(3 * needed) + " are used");
-  out.storage = input.storage;
-  out.values.resize(needed);
-  for (size_t i = 0; i < needed; ++i) {
-    const float* v = &input.values[3 * i];
-    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-      return what + " has a value that is not finite";
-    out.values[i] = T{v[0], v[1], v[2]};
-  }
-  return {};
-}
-
 // The faces' topology: an error message, or an empty string and the counts of each class.
 std::string checkTopology(std::span<const int> nvertices, std::span<const int> vertices,
                           MeshCounts& counts) {
@@ -238,10 +137,11 @@ SurfaceBuild buildPolygons(std::span<const int> nvertices, std::span<const int> 
   Primvar<Vec3> P;
   std::optional<Primvar<Vec3>> N;
   std::optional<Primvar<Color>> Cs, Os;
-  std::string error = unpack("P", {PrimvarClass::Vertex, variables.P}, counts, P, build.warnings);
+  std::string error =
+      unpackPrimvar("P", {PrimvarClass::Vertex, variables.P}, counts, P, build.warnings);
   const auto unpackOptional = [&](std::string_view name, const auto& input, auto& out) {
     if (!error.empty() || !input) return;
-    error = unpack(name, *input, counts, out.emplace(), build.warnings);
+    error = unpackPrimvar(name, *input, counts, out.emplace(), build.warnings);
   };
   unpackOptional("N", variables.N, N);
   unpackOptional("Cs", variables.Cs, Cs);

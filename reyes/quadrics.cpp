@@ -59,15 +59,17 @@ struct ObjectPoint {
   Vec3 P, dPdu, dPdv;
 };
 
+// The colour and opacity of a quadric, over its one patch.
+struct QuadricColours {
+  CornerValues<Color> Cs, Os;
+};
+
 // What Sphere and Disk share: one patch, evaluated in object space and carried into camera
-// space (P by the transform, derivatives as vectors), with the attributes' colours.
+// space (P by the transform, derivatives as vectors), with its colours.
 class Quadric : public ParametricSurface {
  public:
-  Quadric(const Matrix4& objectToCamera, float phiMax, const Attributes& attributes)
-      : phiMax_(phiMax),
-        objectToCamera_(objectToCamera),
-        cs_(attributes.color),
-        os_(attributes.opacity) {}
+  Quadric(const Matrix4& objectToCamera, float phiMax, QuadricColours colours)
+      : phiMax_(phiMax), objectToCamera_(objectToCamera), colours_(std::move(colours)) {}
 
   int patchCount() const override { return 1; }
   SurfacePoint evaluate(int, float u, float v) const override {
@@ -76,8 +78,8 @@ class Quadric : public ParametricSurface {
             objectToCamera_.transformVector(o.dPdu),
             objectToCamera_.transformVector(o.dPdv),
             Vec3{},
-            cs_,
-            os_};
+            colours_.Cs.at(0, u, v),
+            colours_.Os.at(0, u, v)};
   }
   Bound3 bound(int, const ParamRange& range) const override {
     return transformBound(objectToCamera_, objectBound(range));
@@ -98,14 +100,14 @@ class Quadric : public ParametricSurface {
 
  private:
   Matrix4 objectToCamera_;
-  Color cs_, os_;
+  QuadricColours colours_;
 };
 
 class Sphere final : public Quadric {
  public:
   Sphere(float radius, float thetaMin, float thetaMax, float phiMax, const Matrix4& objectToCamera,
-         const Attributes& attributes)
-      : Quadric(objectToCamera, phiMax, attributes),
+         QuadricColours colours)
+      : Quadric(objectToCamera, phiMax, std::move(colours)),
         radius_(radius),
         thetaMin_(thetaMin),
         thetaMax_(thetaMax) {}
@@ -142,8 +144,8 @@ class Sphere final : public Quadric {
 class Disk final : public Quadric {
  public:
   Disk(float height, float radius, float phiMax, const Matrix4& objectToCamera,
-       const Attributes& attributes)
-      : Quadric(objectToCamera, phiMax, attributes), height_(height), radius_(radius) {}
+       QuadricColours colours)
+      : Quadric(objectToCamera, phiMax, std::move(colours)), height_(height), radius_(radius) {}
 
  private:
   ObjectPoint evaluateObject(float u, float v) const override {
@@ -177,17 +179,48 @@ float sweepAngle(float thetamaxDegrees, std::vector<std::string>& warnings) {
 
 constexpr const char* kNonFiniteTransform = "the current transform is not finite";
 
+// One of Cs and Os: the attributes' value unless the request gives its own. Returns an error
+// message, or an empty string.
+std::string readColour(std::string_view name, const std::optional<PrimvarInput>& input,
+                       Color fallback, CornerValues<Color>& out,
+                       std::vector<std::string>& warnings) {
+  out.constant = fallback;
+  if (!input) return {};
+  Primvar<Color> values;
+  const MeshCounts oneQuad{1, 4, 4};
+  std::string error = unpackPrimvar(name, *input, oneQuad, values, warnings);
+  if (!error.empty()) return error;
+  const std::vector<Color>& c = values.values;
+  if (c.size() == 1)
+    out.constant = c[0];
+  else
+    out.perPatch = {{c[0], c[1], c[2], c[3]}};
+  return {};
+}
+
+std::string readColours(const QuadricVariables& variables, const Attributes& attributes,
+                        QuadricColours& colours, std::vector<std::string>& warnings) {
+  std::string error = readColour("Cs", variables.Cs, attributes.color, colours.Cs, warnings);
+  if (error.empty())
+    error = readColour("Os", variables.Os, attributes.opacity, colours.Os, warnings);
+  return error;
+}
+
 }  // namespace
 
 SurfaceBuild makeSphere(float radius, float zmin, float zmax, float thetamaxDegrees,
                         const Matrix4& objectToCamera, std::shared_ptr<const Attributes> attributes,
-                        uint64_t key) {
+                        uint64_t key, const QuadricVariables& variables) {
   if (!std::isfinite(radius) || !std::isfinite(zmin) || !std::isfinite(zmax) ||
       !std::isfinite(thetamaxDegrees))
     return SurfaceBuild::failure("radius, zmin, zmax and thetamax must be finite");
   if (!objectToCamera.isFinite()) return SurfaceBuild::failure(kNonFiniteTransform);
 
   SurfaceBuild build;
+  QuadricColours colours;
+  if (std::string error = readColours(variables, *attributes, colours, build.warnings);
+      !error.empty())
+    return SurfaceBuild::failure(std::move(error));
   const float phiMax = sweepAngle(thetamaxDegrees, build.warnings);
   const float r = std::abs(radius);
   const float z0 = std::clamp(zmin, -r, r), z1 = std::clamp(zmax, -r, r);
@@ -197,24 +230,28 @@ SurfaceBuild makeSphere(float radius, float zmin, float zmax, float thetamaxDegr
   const float thetaMax = shading::safeAsin(z1 / radius);
   build.primitives =
       makePatchPrimitives(std::make_shared<const Sphere>(radius, thetaMin, thetaMax, phiMax,
-                                                         objectToCamera, *attributes),
+                                                         objectToCamera, std::move(colours)),
                           attributes, key);
   return build;
 }
 
 SurfaceBuild makeDisk(float height, float radius, float thetamaxDegrees,
                       const Matrix4& objectToCamera, std::shared_ptr<const Attributes> attributes,
-                      uint64_t key) {
+                      uint64_t key, const QuadricVariables& variables) {
   if (!std::isfinite(height) || !std::isfinite(radius) || !std::isfinite(thetamaxDegrees))
     return SurfaceBuild::failure("height, radius and thetamax must be finite");
   if (!objectToCamera.isFinite()) return SurfaceBuild::failure(kNonFiniteTransform);
 
   SurfaceBuild build;
+  QuadricColours colours;
+  if (std::string error = readColours(variables, *attributes, colours, build.warnings);
+      !error.empty())
+    return SurfaceBuild::failure(std::move(error));
   const float phiMax = sweepAngle(thetamaxDegrees, build.warnings);
   if (radius == 0 || phiMax == 0) return build;
   build.primitives = makePatchPrimitives(
-      std::make_shared<const Disk>(height, radius, phiMax, objectToCamera, *attributes), attributes,
-      key);
+      std::make_shared<const Disk>(height, radius, phiMax, objectToCamera, std::move(colours)),
+      attributes, key);
   return build;
 }
 

@@ -926,13 +926,29 @@ void SceneBuilder::curves(std::string type, std::vector<int> nvertices, std::str
     scene_.primitives.push_back(std::move(primitive));
 }
 
+namespace {
+
+// Cs and Os of a quadric request, or nullopt after an error.
+std::optional<QuadricVariables> readQuadricVariables(PrimvarReader& variables) {
+  QuadricVariables out;
+  out.Cs = variables.primvar("Cs", ParamType::Color);
+  out.Os = variables.primvar("Os", ParamType::Color);
+  if (!variables.finish()) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
 void SceneBuilder::sphere(float radius, float zmin, float zmax, float thetamax, ParamList params,
                           const SourceLocation& loc) {
   if (!worldAccepts("Sphere", loc)) return;
   const uint64_t key = nextKey();
-  if (!PrimvarReader(params, "Sphere", loc, diag_).finish()) return;
+  PrimvarReader reader(params, "Sphere", loc, diag_);
+  const std::optional<QuadricVariables> variables = readQuadricVariables(reader);
+  if (!variables) return;
   addSurface("Sphere",
-             makeSphere(radius, zmin, zmax, thetamax, objectToCamera(), sharedAttributes(), key),
+             makeSphere(radius, zmin, zmax, thetamax, objectToCamera(), sharedAttributes(), key,
+                        *variables),
              loc);
 }
 
@@ -940,9 +956,13 @@ void SceneBuilder::disk(float height, float radius, float thetamax, ParamList pa
                         const SourceLocation& loc) {
   if (!worldAccepts("Disk", loc)) return;
   const uint64_t key = nextKey();
-  if (!PrimvarReader(params, "Disk", loc, diag_).finish()) return;
-  addSurface("Disk", makeDisk(height, radius, thetamax, objectToCamera(), sharedAttributes(), key),
-             loc);
+  PrimvarReader reader(params, "Disk", loc, diag_);
+  const std::optional<QuadricVariables> variables = readQuadricVariables(reader);
+  if (!variables) return;
+  addSurface(
+      "Disk",
+      makeDisk(height, radius, thetamax, objectToCamera(), sharedAttributes(), key, *variables),
+      loc);
 }
 
 namespace {

@@ -279,6 +279,67 @@ TEST_CASE("Sphere: a negative radius mirrors the sweep through the z axis", "[su
   });
 }
 
+TEST_CASE("Quadrics: Cs and Os primitive variables", "[surfaces][disk][sphere]") {
+  const Camera camera = perspectiveCamera();
+  const DiceContext ctx{camera, 256};
+  const Vec3 offset{0, 0, 6};
+  reyes::QuadricVariables v;
+
+  SECTION("varying Cs interpolates over (u, v), uniform Os applies everywhere") {
+    // A half disk: u = phi / 180 degrees, v = 1 - rho / radius, so no grid point is on a seam.
+    const std::vector<float> cs{1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+    const std::vector<float> os{0.25f, 0.5f, 0.75f};
+    v.Cs = PrimvarInput{PrimvarClass::Varying, cs};
+    v.Os = PrimvarInput{PrimvarClass::Uniform, os};
+    SurfaceBuild build = reyes::makeDisk(0, 1, 180, Matrix4::translate(offset), attributes(), 1, v);
+    REQUIRE(build.ok());
+    REQUIRE(build.warnings.empty());
+    const auto grids = diceAll(std::move(build.primitives), ctx);
+    forEachVertex(grids, [&](const ShadingGrid& g, int, int, size_t k) {
+      const Vec3 p = g.P[k] - offset;
+      const float rho = std::hypot(p.x, p.y);
+      const float u = rho > 1e-4f ? std::atan2(std::max(p.y, 0.f), p.x) / shading::kPi : 0.f;
+      const float t = 1 - rho;
+      const Color expected = Color(1, 0, 0) * ((1 - u) * (1 - t)) + Color(0, 1, 0) * (u * (1 - t)) +
+                             Color(0, 0, 1) * ((1 - u) * t) + Color(1, 1, 1) * (u * t);
+      if (rho > 1e-4f) {  // at the centre u is anything
+        REQUIRE(g.Cs[k].r == Approx(expected.r).margin(1e-4));
+        REQUIRE(g.Cs[k].g == Approx(expected.g).margin(1e-4));
+      }
+      REQUIRE(g.Cs[k].b == Approx(expected.b).margin(1e-4));
+      REQUIRE(g.Os[k] == Color(0.25f, 0.5f, 0.75f));
+    });
+  }
+
+  SECTION("constant Cs replaces the attributes' colour; Os stays the attributes'") {
+    const std::vector<float> cs{0.9f, 0.8f, 0.7f};
+    v.Cs = PrimvarInput{PrimvarClass::Constant, cs};
+    const auto grids = diceAll(
+        reyes::makeSphere(1, -1, 1, 360, Matrix4::translate(offset), attributes(), 1, v), ctx);
+    REQUIRE_FALSE(grids.empty());
+    forEachVertex(grids, [&](const ShadingGrid& g, int, int, size_t k) {
+      REQUIRE(g.Cs[k] == Color(0.9f, 0.8f, 0.7f));
+      REQUIRE(g.Os[k] == Color(1, 0.5f, 1));
+    });
+  }
+
+  SECTION("counts are those of RISpec's quadrics: 1 constant or uniform, 4 otherwise") {
+    const std::vector<float> two{1, 0, 0, 0, 1, 0};
+    v.Os = PrimvarInput{PrimvarClass::Vertex, two};
+    const SurfaceBuild shortOs = reyes::makeSphere(1, -1, 1, 360, Matrix4(), attributes(), 1, v);
+    REQUIRE_FALSE(shortOs.ok());
+    CHECK(shortOs.error == "\"Os\" (vertex) needs 12 values, has 6");
+    v.Os.reset();
+    v.Cs = PrimvarInput{PrimvarClass::Uniform, two};
+    const SurfaceBuild extra = reyes::makeDisk(0, 1, 360, Matrix4(), attributes(), 1, v);
+    REQUIRE(extra.ok());
+    CHECK(hasWarningContaining(extra, "\"Cs\" (uniform) has 6 values; 3 are used"));
+    const std::vector<float> infinite{1, std::numeric_limits<float>::infinity(), 0};
+    v.Cs = PrimvarInput{PrimvarClass::Constant, infinite};
+    CHECK_FALSE(reyes::makeDisk(0, 1, 360, Matrix4(), attributes(), 1, v).ok());
+  }
+}
+
 TEST_CASE("Disk: height, radius and thetamax", "[surfaces][disk]") {
   const Camera camera = perspectiveCamera();
   const DiceContext ctx{camera, 256};
