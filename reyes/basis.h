@@ -9,6 +9,8 @@
 namespace reyes {
 
 struct CurveBasis {
+  static constexpr int kOrder = 4;  // control values per segment; the largest useful step
+
   std::array<float, 16> matrix;  // row-major, as written in RIB
   int step = 3;
 

@@ -251,7 +251,7 @@ class CurvesData::Builder {
   bool checkVertexCount(size_t curve, int nv) {
     const int order = basis_.order, step = basis_.step;
     const bool enough = nv >= order;
-    const bool fits = periodic_ ? nv % step == 0 : (nv - order) % step == 0;
+    const bool fits = enough && (periodic_ ? nv % step == 0 : (nv - order) % step == 0);
     if (enough && fits) return true;
     std::string text =
         curveLabel(curve) + " has " + std::to_string(nv) + (nv == 1 ? " vertex" : " vertices");

@@ -98,9 +98,15 @@ std::optional<DiceResolution> SurfacePatch::diceResolution(const Camera& camera)
 
 bool SurfacePatch::diceable(const DiceContext& ctx) const {
   // A range too small to halve in floating point is diced as it is, so splitting always ends.
-  if (!canHalve(range_.u0, range_.u1) && !canHalve(range_.v0, range_.v1)) return true;
+  const bool halveU = canHalve(range_.u0, range_.u1), halveV = canHalve(range_.v0, range_.v1);
+  if (!halveU && !halveV) return true;
   const std::optional<DiceResolution> res = diceResolution(ctx.camera);
-  return res && static_cast<int64_t>(res->nu) * res->nv <= ctx.gridSize;
+  if (!res) return false;
+  // So too is a piece that only the axis it cannot halve would need split further: halving the
+  // other axis would not shrink its grid, only multiply the pieces (a sliver at a triangle's
+  // collapsed corner, its v range at float resolution, was split along u without end).
+  if ((!halveV && res->nu <= 1) || (!halveU && res->nv <= 1)) return true;
+  return static_cast<int64_t>(res->nu) * res->nv <= ctx.gridSize;
 }
 
 void SurfacePatch::split(std::vector<std::unique_ptr<Primitive>>& out) const {
@@ -139,10 +145,14 @@ ParamRange SurfacePatch::overlappingRange() const {
 }
 
 std::unique_ptr<ShadingGrid> SurfacePatch::dice(const DiceContext& ctx) const {
-  // Asked to dice a piece that is not diceable, still bound the grid's size.
+  // Asked to dice a piece that is not diceable, still bound the grid's size: both rates scale
+  // down alike until nu nv is at most the grid size.
   const int maxCount = std::max(ctx.gridSize, 1);
   const DiceResolution res = diceResolution(ctx.camera).value_or(DiceResolution{});
-  const int nu = std::min(res.nu, maxCount), nv = std::min(res.nv, maxCount);
+  const double scale = std::min(
+      1.0, std::sqrt(maxCount / (static_cast<double>(res.nu) * static_cast<double>(res.nv))));
+  const int nu = std::clamp(static_cast<int>(res.nu * scale), 1, maxCount);
+  const int nv = std::clamp(static_cast<int>(res.nv * scale), 1, maxCount / nu);
 
   auto grid = std::make_unique<ShadingGrid>();
   grid->kind = GridKind::Surface;

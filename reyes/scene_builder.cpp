@@ -670,9 +670,11 @@ void SceneBuilder::attribute(std::string name, ParamList, const SourceLocation& 
 
 void SceneBuilder::basis(rib::Basis u, int ustep, rib::Basis v, int vstep,
                          const SourceLocation& loc) {
-  if (ustep < 1 || vstep < 1) {
-    diag_.error(loc, "Basis: steps must be at least 1, not " + std::to_string(ustep) + " and " +
-                         std::to_string(vstep));
+  // A step beyond the basis's four control values would skip control points between segments.
+  const auto valid = [](int step) { return step >= 1 && step <= CurveBasis::kOrder; };
+  if (!valid(ustep) || !valid(vstep)) {
+    diag_.error(loc, "Basis: steps must be 1 to " + std::to_string(CurveBasis::kOrder) + ", not " +
+                         std::to_string(ustep) + " and " + std::to_string(vstep));
     return;
   }
   // A named basis arrives with its standard matrix, so both forms are a matrix and a step.

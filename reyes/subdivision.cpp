@@ -293,10 +293,10 @@ std::string readTags(const rib::SubdivisionTags& tags, int pointCount, int faceC
   return {};
 }
 
-// Checks the faces and returns an error message, or an empty string and the number of points
-// the faces use.
+// Checks the faces against each other and the `available` points of P. Returns an error
+// message, or an empty string and the number of points the faces use.
 std::string checkTopology(std::span<const int> nvertices, std::span<const int> vertices,
-                          int& pointCount) {
+                          size_t available, int& pointCount) {
   size_t corners = 0;
   for (size_t f = 0; f < nvertices.size(); ++f) {
     if (nvertices[f] < 3)
@@ -320,7 +320,11 @@ std::string checkTopology(std::span<const int> nvertices, std::span<const int> v
         return "face " + std::to_string(f) + " uses vertex " + std::to_string(face[k]) + " twice";
     }
   }
-  pointCount = maxIndex + 1;
+  const size_t used = maxIndex < 0 ? 0 : static_cast<size_t>(maxIndex) + 1;
+  if (used > available)
+    return "the faces use " + std::to_string(used) + " points but \"P\" has " +
+           std::to_string(available);
+  pointCount = static_cast<int>(used);
   return {};
 }
 
@@ -329,9 +333,6 @@ std::string readPoints(std::span<const float> P, int pointCount, const Matrix4& 
                        std::vector<ControlPoint>& out, std::vector<std::string>& warnings) {
   if (P.size() % 3 != 0)
     return "\"P\" has " + std::to_string(P.size()) + " values, not a whole number of points";
-  if (P.size() / 3 < static_cast<size_t>(pointCount))
-    return "the faces use " + std::to_string(pointCount) + " points but \"P\" has " +
-           std::to_string(P.size() / 3);
   if (P.size() / 3 > static_cast<size_t>(pointCount))
     warnings.push_back("\"P\" has " + std::to_string(P.size() / 3) + " points; the faces use " +
                        std::to_string(pointCount));
@@ -372,7 +373,8 @@ SurfaceBuild makeSubdivisionMesh(std::string_view scheme, std::span<const int> n
   if (!objectToCamera.isFinite())
     return SurfaceBuild::failure("the current transform is not finite");
   int pointCount = 0;
-  if (std::string error = checkTopology(nvertices, vertices, pointCount); !error.empty())
+  if (std::string error = checkTopology(nvertices, vertices, P.size() / 3, pointCount);
+      !error.empty())
     return SurfaceBuild::failure(std::move(error));
 
   SurfaceBuild build;

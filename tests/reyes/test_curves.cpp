@@ -446,6 +446,11 @@ TEST_CASE("many bad curves give a bounded report", "[curves]") {
   const CurvesBuild counts = in.build();
   CHECK_FALSE(counts.data);
   CHECK(errors(counts) == 2);
+
+  in.nvertices[4] = std::numeric_limits<int>::min();
+  const CurvesBuild negative = in.build();
+  CHECK_FALSE(negative.data);
+  CHECK(hasError(negative, "curve 4 has -2147483648 vertices; a cubic curve needs at least 4"));
 }
 
 TEST_CASE("Bezier conversion reproduces every basis", "[curves]") {

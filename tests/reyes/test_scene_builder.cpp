@@ -345,6 +345,8 @@ TEST_CASE("invalid option values are errors at their request and keep the previo
     CHECK_THAT(loaded->messages(), Contains("test.rib:4:1: error: Basis: "));
     CHECK(loaded->attributes(0).shadingRate == 1);
     CHECK(loaded->attributes(0).sides == 2);
+    requireError("WorldBegin\nBasis \"bezier\" 3 \"bezier\" 5\nWorldEnd\n",
+                 "test.rib:2:1: error: Basis: steps must be 1 to 4, not 3 and 5");
   }
 }
 

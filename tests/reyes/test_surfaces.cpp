@@ -987,6 +987,9 @@ TEST_CASE("SubdivisionMesh: bad input is reported, never a crash", "[surfaces][s
   m.vertices[5] = 8;
   fails(m, "the faces use 9 points");
   m = cube();
+  m.vertices[5] = std::numeric_limits<int>::max();
+  fails(m, "the faces use 2147483648 points but \"P\" has 8");
+  m = cube();
   m.vertices[5] = -3;
   fails(m, "negative");
   m = cube();

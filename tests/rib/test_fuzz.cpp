@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
-#include <random>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,11 +10,12 @@
 #include "recording_renderer.h"
 #include "reyes/rib/param_list.h"
 #include "reyes/rib/parser.h"
+#include "rib_mutation.h"
 
 namespace reyes::rib {
 namespace {
 
-const char* const corpus[] = {
+const std::string_view corpus[] = {
     R"(##RenderMan RIB
 version 3.04
 Format 320 240 1
@@ -78,8 +78,6 @@ Procedural "DelayedReadArchive" ["hair.rib"] [-1 1 -1 1 -1 1]
 
 using namespace std::string_view_literals;
 
-using namespace std::string_view_literals;
-
 // Fragments that exercise error paths when spliced in anywhere.
 const std::string_view fragments[] = {
     "[",
@@ -117,47 +115,10 @@ const std::string_view fragments[] = {
     "99999999999",
 };
 
-// Draws from a fixed sequence: std::uniform_int_distribution differs between libraries.
-class Draw {
- public:
-  explicit Draw(std::uint32_t seed) : engine_(seed) {}
-  std::size_t below(std::size_t n) { return n == 0 ? 0 : engine_() % n; }
+const tests::MutationSources kSources{corpus, fragments, {}};
 
- private:
-  std::mt19937 engine_;
-};
-
-std::string mutate(std::string text, Draw& draw) {
-  std::size_t mutations = 1 + draw.below(4);
-  for (std::size_t m = 0; m < mutations; ++m) {
-    std::size_t at = draw.below(text.size() + 1);
-    switch (draw.below(6)) {
-      case 0:  // overwrite a byte with any value
-        if (at < text.size()) text[at] = static_cast<char>(draw.below(256));
-        break;
-      case 1:  // insert a fragment
-        text.insert(at, fragments[draw.below(std::size(fragments))]);
-        break;
-      case 2:  // delete a few bytes
-        text.erase(at, 1 + draw.below(12));
-        break;
-      case 3: {  // duplicate a stretch
-        std::string stretch = text.substr(at, draw.below(40));
-        text.insert(at, stretch);
-        break;
-      }
-      case 4: {  // splice in a stretch of another input
-        std::string_view other = corpus[draw.below(std::size(corpus))];
-        std::size_t from = draw.below(other.size());
-        text.insert(at, other.substr(from, draw.below(80)));
-        break;
-      }
-      default:  // truncate
-        text.resize(at);
-        break;
-    }
-  }
-  return text;
+std::string mutate(std::string_view text, tests::Draw& draw) {
+  return tests::mutate(std::string(text), draw, kSources);
 }
 
 // Every End the renderer received closed an open Begin of its own kind.
@@ -174,14 +135,6 @@ bool blocksNest(const test::RecordingRenderer& renderer) {
   return true;
 }
 
-int lineCount(std::string_view text) {
-  int lines = 1;
-  for (std::size_t i = 0; i < text.size(); ++i)
-    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')))
-      ++lines;
-  return lines;
-}
-
 // Parses one input and checks what must hold whatever the input.
 void checkInput(const std::string& text) {
   test::RecordingRenderer renderer;
@@ -191,7 +144,7 @@ void checkInput(const std::string& text) {
   INFO("input: " << text);
   REQUIRE(renderer.nonFiniteNumbers == 0);
   REQUIRE(blocksNest(renderer));
-  int lines = lineCount(text);
+  int lines = tests::lineCount(text);
   for (const Diagnostic& message : diag.messages()) {
     REQUIRE(message.location.file);
     REQUIRE(message.location.line >= 1);
@@ -204,7 +157,7 @@ void checkInput(const std::string& text) {
 }
 
 TEST_CASE("the corpus parses cleanly", "[rib][fuzz]") {
-  for (const char* text : corpus) {
+  for (const std::string_view text : corpus) {
     test::RecordingRenderer renderer;
     Diagnostics diag;
     parseString(text, "corpus.rib", renderer, diag);
@@ -217,13 +170,13 @@ TEST_CASE("the corpus parses cleanly", "[rib][fuzz]") {
 
 TEST_CASE("20000 mutated inputs never crash, hang or break the renderer's promises",
           "[rib][fuzz]") {
-  Draw draw(20240611);
+  tests::Draw draw(20240611);
   for (int i = 0; i < 20000; ++i)
     checkInput(mutate(corpus[draw.below(std::size(corpus))], draw));
 }
 
 TEST_CASE("random bytes never crash or hang the parser", "[rib][fuzz]") {
-  Draw draw(7);
+  tests::Draw draw(7);
   const std::string alphabet = " \t\r\n[]\"#\\.-+e0123456789AWSPxyz";
   for (int i = 0; i < 2000; ++i) {
     std::string text(draw.below(400), ' ');
@@ -235,7 +188,7 @@ TEST_CASE("random bytes never crash or hang the parser", "[rib][fuzz]") {
 }
 
 TEST_CASE("random parameter lists never crash parseParameterList", "[rib][fuzz]") {
-  Draw draw(99);
+  tests::Draw draw(99);
   const std::string seed = R"("float betaR" [5] "color Ctrt" [0.6 0.4 0.2] "lobeshape" "x")";
   for (int i = 0; i < 5000; ++i) {
     Diagnostics diag;
