@@ -50,17 +50,23 @@ IsoLengths isoLengths(const ParametricSurface& surface, int patch, const ParamRa
       p[j * (n + 1) + i] = map(surface.evaluate(patch, u, v).P);
       if (!shading::isFinite(p[j * (n + 1) + i])) return {kInfinity, kInfinity};
     }
-  IsoLengths result;
+  // In double: squared in float, the distances of points 1e19 apart would overflow, and
+  // splitting would no longer know which way the piece is long.
+  const auto distance = [](Vec3 a, Vec3 b) {
+    const double x = double{a.x} - b.x, y = double{a.y} - b.y, z = double{a.z} - b.z;
+    return std::sqrt(x * x + y * y + z * z);
+  };
+  double longestU = 0, longestV = 0;
   for (int j = 0; j <= n; ++j) {
-    float alongU = 0, alongV = 0;
+    double alongU = 0, alongV = 0;
     for (int i = 0; i < n; ++i) {
-      alongU += length(p[j * (n + 1) + i + 1] - p[j * (n + 1) + i]);
-      alongV += length(p[(i + 1) * (n + 1) + j] - p[i * (n + 1) + j]);
+      alongU += distance(p[j * (n + 1) + i + 1], p[j * (n + 1) + i]);
+      alongV += distance(p[(i + 1) * (n + 1) + j], p[i * (n + 1) + j]);
     }
-    result.u = std::max(result.u, alongU);
-    result.v = std::max(result.v, alongV);
+    longestU = std::max(longestU, alongU);
+    longestV = std::max(longestV, alongV);
   }
-  return result;
+  return {static_cast<float>(longestU), static_cast<float>(longestV)};
 }
 
 int diceCount(float length, float step) {
@@ -97,16 +103,13 @@ std::optional<DiceResolution> SurfacePatch::diceResolution(const Camera& camera)
 }
 
 bool SurfacePatch::diceable(const DiceContext& ctx) const {
-  // A range too small to halve in floating point is diced as it is, so splitting always ends.
-  const bool halveU = canHalve(range_.u0, range_.u1), halveV = canHalve(range_.v0, range_.v1);
-  if (!halveU && !halveV) return true;
+  // A range too small to halve in floating point along either axis is diced as it is, so
+  // splitting always ends: halving the other axis alone would multiply the pieces without
+  // making them diceable (a sliver at a triangle's collapsed corner, its v range at float
+  // resolution, was split along u until memory ran out).
+  if (!canHalve(range_.u0, range_.u1) || !canHalve(range_.v0, range_.v1)) return true;
   const std::optional<DiceResolution> res = diceResolution(ctx.camera);
-  if (!res) return false;
-  // So too is a piece that only the axis it cannot halve would need split further: halving the
-  // other axis would not shrink its grid, only multiply the pieces (a sliver at a triangle's
-  // collapsed corner, its v range at float resolution, was split along u without end).
-  if ((!halveV && res->nu <= 1) || (!halveU && res->nv <= 1)) return true;
-  return static_cast<int64_t>(res->nu) * res->nv <= ctx.gridSize;
+  return res && static_cast<int64_t>(res->nu) * res->nv <= ctx.gridSize;
 }
 
 void SurfacePatch::split(std::vector<std::unique_ptr<Primitive>>& out) const {

@@ -237,25 +237,30 @@ TEST_CASE("matte and default-surface curves render without crashing", "[render][
   }
 }
 
-// Found by tests/render/test_fuzz_scenes.cpp: a triangle with one corner 1e10 away and the
-// others on screen. Patches of triangles collapse an edge into their far corner, so every piece
-// of the patch keeps that on-screen corner in its bound; near it the v range soon cannot be
-// halved in float, and such pieces went on being split along u, whose halving could not make
-// them diceable, until memory ran out (24 GB). A piece that only its unhalvable axis keeps from
-// being diceable is now diced as it is (with at most gridsize micropolygons).
+// Found by tests/render/test_fuzz_scenes.cpp: a triangle with one corner far away and the others
+// on screen. A triangle's patch collapses an edge into its far corner, so every piece of the
+// patch keeps that on-screen corner in its bound and none is culled. With the corner 1e10 away
+// the pieces' v ranges reached float resolution and they went on being split along u; with it
+// 1e30 away their lengths overflowed float and every split went along u. Both ran until memory
+// ran out (24 GB). A piece that cannot be halved along one axis is now diced as it is (with at
+// most gridsize micropolygons), and lengths are summed in double.
 TEST_CASE("a triangle reaching far off screen splits into a bounded number of pieces",
           "[render][degenerate]") {
-  const std::string rib =
-      "Format 16 12 1\nPixelSamples 2 2\nShadingRate 4\nProjection \"orthographic\"\n"
-      "ScreenWindow -2 2 -1.5 1.5\nWorldBegin\nTranslate 0 0 5\nSurface \"constant\"\n"
-      "Polygon \"P\" [0 0 0  -1e10 0 0  0 1 0]\nWorldEnd\n";
-  const auto r = rtest::renderRib(rib);
-  INFO(r.messages);
-  REQUIRE(r.errors == 0);
-  // 316 grids and 1055 splits now.
-  CHECK(r.stats.grids < 2000);
-  CHECK(r.stats.primitivesSplit < 5000);
-  checkImage(r.image);
-  // The constant white triangle covers the left half of the middle rows.
-  CHECK(r.image.at(4, 5).r > 0.5f);
+  for (const char* far : {"-1e10", "-1e20", "-1e30"}) {
+    INFO("far corner at x = " << far);
+    const std::string rib =
+        "Format 16 12 1\nPixelSamples 2 2\nShadingRate 4\nProjection \"orthographic\"\n"
+        "ScreenWindow -2 2 -1.5 1.5\nWorldBegin\nTranslate 0 0 5\nSurface \"constant\"\n"
+        "Polygon \"P\" [0 0 0  " +
+        std::string(far) + " 0 0  0 1 0]\nWorldEnd\n";
+    const auto r = rtest::renderRib(rib);
+    INFO(r.messages);
+    REQUIRE(r.errors == 0);
+    // About ten grids from a few hundred splits now.
+    CHECK(r.stats.grids < 100);
+    CHECK(r.stats.primitivesSplit < 5000);
+    checkImage(r.image);
+    // The constant white triangle covers the left half of the middle rows.
+    CHECK(r.image.at(4, 5).r > 0.5f);
+  }
 }
