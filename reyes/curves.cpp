@@ -743,6 +743,9 @@ std::optional<int> CurvesPrimitive::diceCount(const Camera& camera) const {
 }
 
 bool CurvesPrimitive::diceable(const DiceContext& ctx) const {
+  // (A strand 1e9 long reaching into view had its v range split past float resolution, each
+  // split giving back the piece itself, until memory ran out.)
+  if (last_ - first_ == 1 && !canHalve(v0_, v1_)) return true;
   const std::optional<int> n = diceCount(ctx.camera);
   if (!n || *n > ctx.gridSize) return false;
   // A strip of n micropolygons is about n sqrt(shading rate) pixels long.

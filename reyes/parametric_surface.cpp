@@ -73,12 +73,6 @@ int diceCount(float length, float step) {
   return static_cast<int>(std::clamp(std::ceil(length / step), 1.f, kMaxDiceCount));
 }
 
-// False once halving [a, b] no longer gives two nonempty ranges.
-bool canHalve(float a, float b) {
-  const float m = 0.5f * (a + b);
-  return a < m && m < b;
-}
-
 }  // namespace
 
 SurfacePatch::SurfacePatch(std::shared_ptr<const ParametricSurface> surface, int patch,

@@ -57,6 +57,13 @@ class Primitive {
   int eyeSplits_ = 0;
 };
 
+// False once halving the parameter range [a, b] in float no longer gives two nonempty ranges:
+// a piece that far split is diced as it is, so that splitting always ends.
+inline bool canHalve(float a, float b) {
+  const float m = 0.5f * (a + b);
+  return a < m && m < b;
+}
+
 inline uint64_t Primitive::childKey(uint64_t parent, uint64_t index) {
   // A hash, so that keys of different split paths do not collide in practice.
   return shading::mixBits(parent * 0x9e3779b97f4a7c15ULL + index + 1);

@@ -264,3 +264,23 @@ TEST_CASE("a triangle reaching far off screen splits into a bounded number of pi
     CHECK(r.image.at(4, 5).r > 0.5f);
   }
 }
+
+// Found by tests/render/test_fuzz_scenes.cpp: a strand 2e9 long reaching into view. Splitting
+// halves a single curve's v range, and near the visible end that range reached float resolution
+// with the piece still far longer than a strip may be; each split then gave back the piece itself,
+// until memory ran out. Such a piece is now diced as it is.
+TEST_CASE("a strand reaching far off screen splits into a bounded number of pieces",
+          "[render][degenerate]") {
+  const std::string rib =
+      "Format 16 12 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" [40]\nWorldBegin\n"
+      "LightSource \"distantlight\" 1\nTranslate 0 0 5\nSurface \"hair\"\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 2147483647 0  -1 -0.5 0.2] "
+      "\"constantwidth\" [0.04]\nWorldEnd\n";
+  const auto r = rtest::renderRib(rib);
+  INFO(r.messages);
+  REQUIRE(r.errors == 0);
+  // 2 grids from about 500 splits now.
+  CHECK(r.stats.grids < 100);
+  CHECK(r.stats.primitivesSplit < 5000);
+  checkImage(r.image);
+}
