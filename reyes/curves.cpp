@@ -252,7 +252,7 @@ class CurvesData::Builder {
     const int order = basis_.order, step = basis_.step;
     const bool enough = nv >= order;
     const bool fits = enough && (periodic_ ? nv % step == 0 : (nv - order) % step == 0);
-    if (enough && fits) return true;
+    if (fits) return true;
     std::string text =
         curveLabel(curve) + " has " + std::to_string(nv) + (nv == 1 ? " vertex" : " vertices");
     if (!enough) {
@@ -743,8 +743,8 @@ std::optional<int> CurvesPrimitive::diceCount(const Camera& camera) const {
 }
 
 bool CurvesPrimitive::diceable(const DiceContext& ctx) const {
-  // (A strand 1e9 long reaching into view had its v range split past float resolution, each
-  // split giving back the piece itself, until memory ran out.)
+  // Past float resolution a split gives back the piece itself (a strand 2e9 long reaching into
+  // view was split so until memory ran out).
   if (last_ - first_ == 1 && !canHalve(v0_, v1_)) return true;
   const std::optional<int> n = diceCount(ctx.camera);
   if (!n || *n > ctx.gridSize) return false;

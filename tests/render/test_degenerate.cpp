@@ -237,6 +237,21 @@ TEST_CASE("matte and default-surface curves render without crashing", "[render][
   }
 }
 
+namespace {
+
+// Renders `rib`, which must load without errors, split into few pieces and give a finite image.
+rtest::InProcessRender renderBoundedly(const std::string& rib) {
+  const auto r = rtest::renderRib(rib);
+  INFO(r.messages);
+  REQUIRE(r.errors == 0);
+  CHECK(r.stats.grids < 100);
+  CHECK(r.stats.primitivesSplit < 5000);
+  checkImage(r.image);
+  return r;
+}
+
+}  // namespace
+
 // Found by tests/render/test_fuzz_scenes.cpp: a triangle with one corner far away and the others
 // on screen. A triangle's patch collapses an edge into its far corner, so every piece of the
 // patch keeps that on-screen corner in its bound and none is culled. With the corner 1e10 away
@@ -253,13 +268,8 @@ TEST_CASE("a triangle reaching far off screen splits into a bounded number of pi
         "ScreenWindow -2 2 -1.5 1.5\nWorldBegin\nTranslate 0 0 5\nSurface \"constant\"\n"
         "Polygon \"P\" [0 0 0  " +
         std::string(far) + " 0 0  0 1 0]\nWorldEnd\n";
-    const auto r = rtest::renderRib(rib);
-    INFO(r.messages);
-    REQUIRE(r.errors == 0);
     // About ten grids from a few hundred splits now.
-    CHECK(r.stats.grids < 100);
-    CHECK(r.stats.primitivesSplit < 5000);
-    checkImage(r.image);
+    const auto r = renderBoundedly(rib);
     // The constant white triangle covers the left half of the middle rows.
     CHECK(r.image.at(4, 5).r > 0.5f);
   }
@@ -276,11 +286,6 @@ TEST_CASE("a strand reaching far off screen splits into a bounded number of piec
       "LightSource \"distantlight\" 1\nTranslate 0 0 5\nSurface \"hair\"\n"
       "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 2147483647 0  -1 -0.5 0.2] "
       "\"constantwidth\" [0.04]\nWorldEnd\n";
-  const auto r = rtest::renderRib(rib);
-  INFO(r.messages);
-  REQUIRE(r.errors == 0);
   // 2 grids from about 500 splits now.
-  CHECK(r.stats.grids < 100);
-  CHECK(r.stats.primitivesSplit < 5000);
-  checkImage(r.image);
+  renderBoundedly(rib);
 }

@@ -5,6 +5,7 @@
 // what lies behind it. Deterministic: a failing input is reproduced by rerunning the test.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
