@@ -57,7 +57,6 @@ class DirectLightingBatch {
     const int n = std::max(options.samples, 0);
     lightSamples_ = options.strategy == LightingStrategy::Bsdf ? 0 : n;
     bsdfSamples_ = options.strategy == LightingStrategy::Light ? 0 : n;
-    deltaLightsOnce_ = options.strategy == LightingStrategy::Bsdf;
   }
 
   void run(std::span<Color> radiance) {
@@ -87,8 +86,10 @@ class DirectLightingBatch {
     if (!lit(p)) return;
     samples_.clear();
     directions_.clear();
-    const float perSample = lightSamples_ > 0 ? 1.0f / static_cast<float>(lightSamples_) : 1.0f;
-    for (int j = 0; j < lightSamples_; ++j) {
+    addDeltaLights(p);
+    const int count = p.lights->sampledLights().empty() ? 0 : lightSamples_;
+    const float perSample = count > 0 ? 1.0f / static_cast<float>(count) : 1.0f;
+    for (int j = 0; j < count; ++j) {
       const auto u = static_cast<uint32_t>(j);
       const LightSet::Sampled drawn =
           p.lights->sample(p.P, stratified1D(u, patternSeed(p.sampleSeed, Pattern::LightChoice)),
@@ -99,8 +100,7 @@ class DirectLightingBatch {
       samples_.push_back({drawn.light, drawn.sample, perSample});
       directions_.push_back(drawn.sample.wi);
     }
-    if (deltaLightsOnce_) addDeltaLights(p);
-    stats_.lightSamples += lightSamples_;
+    stats_.lightSamples += p.lights->deltaLights().size() + static_cast<size_t>(count);
 
     const auto start = Clock::now();
     scattering_.resize(directions_.size());
@@ -118,11 +118,10 @@ class DirectLightingBatch {
     }
   }
 
-  // BSDF samples cannot reach a delta light, so with BSDF sampling alone each delta light is
-  // added by one light sample: its direction is fixed and the estimate has no variance.
+  // A delta light's direction is fixed, so one sample gives its light exactly, whatever the
+  // strategy (and BSDF samples cannot reach it).
   void addDeltaLights(const ShadingPoint& p) {
-    for (const Light* light : p.lights->lights()) {
-      if (!light->isDelta()) continue;
+    for (const Light* light : p.lights->deltaLights()) {
       const LightSample s = light->sample(p.P, {0.5f, 0.5f});
       if (!(s.pdf > 0) || s.Li.isBlack()) continue;
       samples_.push_back({light, s, 1.0f});
@@ -132,7 +131,8 @@ class DirectLightingBatch {
 
   void addBsdfSamples(size_t index) {
     const ShadingPoint& p = points_[index];
-    if (!lit(p) || bsdfSamples_ == 0) return;
+    // BSDF samples find area and environment lights only.
+    if (!lit(p) || bsdfSamples_ == 0 || p.lights->sampledLights().empty()) return;
     stats_.bsdfSamples += bsdfSamples_;
     const float perSample = 1.0f / static_cast<float>(bsdfSamples_);
     for (int k = 0; k < bsdfSamples_; ++k) {
@@ -179,7 +179,6 @@ class DirectLightingBatch {
   LightingStats& stats_;
   bool mis_;
   int lightSamples_ = 0, bsdfSamples_ = 0;
-  bool deltaLightsOnce_ = false;
   std::vector<DrawnLightSample> samples_;
   std::vector<Vec3> directions_;
   std::vector<Scattering> scattering_;

@@ -1,8 +1,9 @@
 // Direct lighting of a batch of shading points (a grid, or the vertices of a bounce of many
 // paths), in stages so that each runs over the whole batch: draw every light sample, evaluate
 // the BSDF at them, draw every BSDF sample and find the light it sees, then trace all shadow
-// rays in one batch and add up. Estimators (interface.md, "Options"): "mis" combines N light
-// samples and N BSDF samples with the power heuristic; "light" and "bsdf" use N of one kind.
+// rays in one batch and add up. Estimators (interface.md, "Options") for area and environment
+// lights: "mis" combines N light samples and N BSDF samples with the power heuristic; "light"
+// and "bsdf" use N of one kind. Every delta light is added by one exact sample with each.
 #pragma once
 
 #include <cstdint>

@@ -120,10 +120,6 @@ LightSample DistantLight::sample(Vec3, Vec2) const {
   return {toLight_, irradiance_, 1, kInfinity};
 }
 
-float DistantLight::power(float sceneRadius) const {
-  return kPi * sceneRadius * sceneRadius * luminance(irradiance_);
-}
-
 PointLight::PointLight(Vec3 position, Color intensity)
     : position_(position), intensity_(isFinite(position) ? nonNegative(intensity) : Color()) {}
 
@@ -135,10 +131,6 @@ LightSample PointLight::sample(Vec3 p, Vec2) const {
   const Color Li = intensity_ / (distance * distance);
   if (!Li.isFinite()) return {};
   return {*wi, Li, 1, distance};
-}
-
-float PointLight::power(float) const {
-  return 4 * kPi * luminance(intensity_);
 }
 
 // ---- Environment light ----------------------------------------------------------------------
@@ -596,23 +588,27 @@ LightSet::LightSet(std::vector<const Light*> lights, float sceneRadius) {
   std::vector<float> powers;
   std::unordered_set<const Light*> seen;
   for (const Light* light : lights) {
-    // A light listed twice would be counted twice by emission().
+    // A light listed twice would be counted twice.
     if (!light || !seen.insert(light).second) continue;
+    if (light->isDelta()) {
+      deltaLights_.push_back(light);
+      continue;
+    }
     const float power = light->power(radius);
     powers.push_back(std::isnan(power) ? 0.0f : std::min(power, std::numeric_limits<float>::max()));
-    if (light->isInfinite()) environments_.push_back(lights_.size());
-    indexOf_.emplace_back(light, lights_.size());
-    lights_.push_back(light);
+    if (light->isInfinite()) environments_.push_back(sampledLights_.size());
+    indexOf_.emplace_back(light, sampledLights_.size());
+    sampledLights_.push_back(light);
   }
   std::sort(indexOf_.begin(), indexOf_.end(), byLight);
   selection_ = Distribution1D(powers);
 }
 
 LightSet::Choice LightSet::choose(float u) const {
-  if (lights_.empty()) return {};
+  if (sampledLights_.empty()) return {};
   float probability;
   const size_t i = selection_.sampleDiscrete(u, &probability);
-  return {lights_[i], probability};
+  return {sampledLights_[i], probability};
 }
 
 float LightSet::probability(const Light* light) const {
@@ -625,9 +621,9 @@ float LightSet::probability(const Light* light) const {
 LightSet::Emission LightSet::emission(Vec3 p, Vec3 wi, float tMin) const {
   Emission nearest;
   float nearestDistance = kInfinity;
-  for (size_t i = 0; i < lights_.size(); ++i) {
-    const Light* light = lights_[i];
-    if (light->isDelta() || light->isInfinite()) continue;
+  for (size_t i = 0; i < sampledLights_.size(); ++i) {
+    const Light* light = sampledLights_[i];
+    if (light->isInfinite()) continue;
     const std::optional<LightHit> hit = light->hit(p, wi, tMin);
     if (!hit || !(hit->distance < nearestDistance)) continue;
     nearestDistance = hit->distance;
@@ -640,9 +636,9 @@ LightSet::Emission LightSet::emission(Vec3 p, Vec3 wi, float tMin) const {
 LightSet::Emission LightSet::environmentEmission(Vec3 p, Vec3 wi) const {
   Emission environment;
   for (size_t i : environments_) {
-    const std::optional<LightHit> hit = lights_[i]->hit(p, wi);
+    const std::optional<LightHit> hit = sampledLights_[i]->hit(p, wi);
     if (!hit) continue;
-    if (!environment.light) environment.light = lights_[i];
+    if (!environment.light) environment.light = sampledLights_[i];
     environment.hit.Le += hit->Le;
     environment.hit.pdf += selection_.discreteProbability(i) * hit->pdf;
   }

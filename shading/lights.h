@@ -49,17 +49,17 @@ class Light {
   // neighbourhood, as its shadow rays do (Ray::selfDistance).
   virtual std::optional<LightHit> hit(Vec3 p, Vec3 wi, float tMin) const = 0;
   std::optional<LightHit> hit(Vec3 p, Vec3 wi) const { return hit(p, wi, 0.0f); }
-  // Luminance of the emitted power, for choosing among lights. Distant and environment lights
-  // count the power falling on a disc of the scene's radius (for the environment, the mean
-  // over the disc's orientations), so that all lights compare on one scale.
-  virtual float power(float sceneRadius) const = 0;
+  // Luminance of the emitted power, by which LightSet shares light samples among area and
+  // environment lights. The environment counts the power falling on a disc of the scene's radius
+  // (the mean over the disc's orientations), so that all lights compare on one scale. Delta
+  // lights take no share (0): direct lighting gives each one exact sample at every point.
+  virtual float power(float /*sceneRadius*/) const { return 0; }
   // The ray-traced object that is this light's shape (area lights), or kNoObject.
   virtual uint32_t object() const { return kNoObject; }
 };
 
 // Irradiance `intensity * lightcolor` from the direction `toLight` (normalised here). A zero or
 // non-finite direction, and negative or non-finite irradiance components, give no light.
-// Power: pi r^2 luminance(E).
 class DistantLight final : public Light {
  public:
   DistantLight(Vec3 toLight, Color irradiance);
@@ -67,7 +67,6 @@ class DistantLight final : public Light {
   LightSample sample(Vec3 p, Vec2 u) const override;
   using Light::hit;
   std::optional<LightHit> hit(Vec3, Vec3, float) const override { return std::nullopt; }
-  float power(float sceneRadius) const override;
 
  private:
   Vec3 toLight_;
@@ -75,7 +74,7 @@ class DistantLight final : public Light {
 };
 
 // Radiant intensity `intensity * lightcolor` from a point; irradiance falls off as 1/d^2. A
-// shading point at the light gets nothing (pdf 0). Power: 4 pi luminance(I).
+// shading point at the light gets nothing (pdf 0).
 class PointLight final : public Light {
  public:
   PointLight(Vec3 position, Color intensity);
@@ -83,7 +82,6 @@ class PointLight final : public Light {
   LightSample sample(Vec3 p, Vec2 u) const override;
   using Light::hit;
   std::optional<LightHit> hit(Vec3, Vec3, float) const override { return std::nullopt; }
-  float power(float sceneRadius) const override;
 
  private:
   Vec3 position_;
@@ -218,24 +216,28 @@ class AreaLight final : public Light {
   Vec3 diskU_, diskV_;  // Disk: unit vectors spanning its plane
 };
 
-// The lights that illuminate a set of shading points, chosen by power when there are several
-// (uniformly when every power is 0; a non-finite power counts as the largest float). A scene
-// radius that is not positive and finite counts as 1, so that distant and environment lights
-// keep a chance of being chosen.
+// The lights that illuminate a set of shading points. Delta lights (distant and point lights)
+// are listed apart: one shadow ray gives each one's light exactly, so direct lighting adds every
+// one of them at every point. Light samples go to the other lights, chosen by power when there
+// are several (uniformly when every power is 0; a non-finite power counts as the largest float).
+// A scene radius that is not positive and finite counts as 1, so that environment lights keep a
+// chance of being chosen.
 class LightSet {
  public:
   LightSet() = default;
   LightSet(std::vector<const Light*> lights, float sceneRadius);
 
-  bool empty() const { return lights_.empty(); }
-  std::span<const Light* const> lights() const { return lights_; }
-  // Picks a light with probability proportional to its power; `u` in [0, 1).
+  bool empty() const { return deltaLights_.empty() && sampledLights_.empty(); }
+  std::span<const Light* const> deltaLights() const { return deltaLights_; }
+  // The area and environment lights, which light samples are drawn from.
+  std::span<const Light* const> sampledLights() const { return sampledLights_; }
+  // Picks one of sampledLights() with probability proportional to its power; `u` in [0, 1).
   struct Choice {
     const Light* light = nullptr;
     float probability = 0;
   };
   Choice choose(float u) const;
-  float probability(const Light* light) const;
+  float probability(const Light* light) const;  // 0 for a delta light or a stranger
 
   // The nearest area light past tMin or, with none in the way, the environment, seen from p
   // along wi:
@@ -250,11 +252,10 @@ class LightSet {
   };
   Emission emission(Vec3 p, Vec3 wi, float tMin = 0) const;
 
-  // A light chosen with `uChoice` and a sample of it with `u`, whose pdf includes the choice
-  // probability (for a delta light: the probability alone), the pair MIS compares with
-  // emission(). With one environment light this is choose() then Light::sample(); with several,
-  // a sample of one of them carries their summed radiance and mixture density, as emission()
-  // reports them.
+  // One of sampledLights() chosen with `uChoice` and a sample of it with `u`, whose pdf
+  // includes the choice probability: the pair MIS compares with emission(). With one
+  // environment light this is choose() then Light::sample(); with several, a sample of one of
+  // them carries their summed radiance and mixture density, as emission() reports them.
   struct Sampled {
     const Light* light = nullptr;
     LightSample sample;
@@ -264,9 +265,9 @@ class LightSet {
  private:
   Emission environmentEmission(Vec3 p, Vec3 wi) const;
 
-  std::vector<const Light*> lights_;
-  std::vector<std::pair<const Light*, size_t>> indexOf_;  // sorted by pointer
-  std::vector<size_t> environments_;                      // indices of the isInfinite lights
+  std::vector<const Light*> deltaLights_, sampledLights_;
+  std::vector<std::pair<const Light*, size_t>> indexOf_;  // sampledLights_, sorted by pointer
+  std::vector<size_t> environments_;  // indices of the isInfinite lights in sampledLights_
   Distribution1D selection_;
 };
 

@@ -155,6 +155,46 @@ TEST_CASE("A strand under a distant light shows E S(wi, wo) cos(theta_i) exactly
   }
 }
 
+TEST_CASE("Delta lights beside an environment add their light exactly, one shadow ray each",
+          "[lighting][direct]") {
+  const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(2.0f));
+  const Vec3 toKey = shading::normalize(Vec3{0.4f, 0.3f, 1}), toRim = {0, 0, 1};
+  const shading::DistantLight key(toKey, Color(5.0f)), rim(toRim, Color(1.0f));
+  const shading::LightSet skyOnly({&sky}, 10), all({&key, &sky, &rim}, 10);
+  const shading::LambertianBsdf matte({0, 0, 1}, {0, 0, 1}, Color(0.5f), BsdfSampling::Importance);
+  const tests::OpenSky rays;
+  // Kd / pi E cos(theta) of each distant light.
+  const double exact = 0.5 / shading::kPi * (5.0 * toKey.z + 1.0 * toRim.z);
+  constexpr int kCopies = 256, kSamples = 8;
+  for (LightingStrategy strategy : kStrategies) {
+    INFO(name(strategy));
+    shading::LightingStats skyStats, allStats;
+    const auto bySky =
+        litCopies(surfacePoint(matte, skyOnly), kCopies, rays, {strategy, kSamples}, skyStats);
+    const auto byAll =
+        litCopies(surfacePoint(matte, all), kCopies, rays, {strategy, kSamples}, allStats);
+    // The environment's samples are the same with the distant lights as without them: the
+    // difference of every copy is the distant lights' light, with no noise.
+    for (int i = 0; i < kCopies; ++i)
+      REQUIRE(byAll[i] - bySky[i] == Approx(exact).epsilon(1e-5));
+    CHECK(allStats.shadowRays == skyStats.shadowRays + 2 * kCopies);
+    CHECK(allStats.lightSamples == skyStats.lightSamples + 2 * kCopies);
+    CHECK(allStats.bsdfSamples == skyStats.bsdfSamples);
+  }
+  SECTION("with delta lights alone, no light or BSDF samples are drawn") {
+    const shading::LightSet suns({&key, &rim}, 10);
+    for (LightingStrategy strategy : kStrategies) {
+      INFO(name(strategy));
+      shading::LightingStats stats;
+      for (double v : litCopies(surfacePoint(matte, suns), 16, rays, {strategy, kSamples}, stats))
+        CHECK(v == Approx(exact).epsilon(1e-5));
+      CHECK(stats.shadowRays == 2 * 16);
+      CHECK(stats.lightSamples == 2 * 16);
+      CHECK(stats.bsdfSamples == 0);
+    }
+  }
+}
+
 TEST_CASE("Shadow rays scale every contribution by the transmittance", "[lighting][direct]") {
   const shading::EnvironmentLight sky(shading::Matrix4::identity(), Color(2.0f));
   const Vec3 toLight = shading::normalize(Vec3{0.4f, 0.3f, 1});

@@ -710,15 +710,17 @@ TEST_CASE("AreaLight: sidedness and emitted()", "[shading][lights]") {
 // ---- Light sets -------------------------------------------------------------------------------
 
 TEST_CASE("LightSet: choices in proportion to power", "[shading][lights]") {
-  const shading::PointLight a({0, 0, 0}, Color(1)), b({1, 0, 0}, Color(2)), c({2, 0, 0}, Color(3));
+  const EnvironmentLight a(Matrix4(), Color(1)), b(Matrix4(), Color(2)), c(Matrix4(), Color(3));
   const EnvironmentLight black(Matrix4(), Color(0));
   const LightSet set({&a, nullptr, &b, &c, &b, &black}, 10);
-  REQUIRE(set.lights().size() == 4);  // the null and the repeated light are dropped
+  // The null and the repeated light are dropped.
+  REQUIRE(set.sampledLights().size() == 4);
+  CHECK(set.deltaLights().empty());
   CHECK(set.probability(&a) == Approx(1.0 / 6));
   CHECK(set.probability(&b) == Approx(2.0 / 6));
   CHECK(set.probability(&c) == Approx(3.0 / 6));
   CHECK(set.probability(&black) == 0);
-  const shading::PointLight stranger({}, Color(1));
+  const EnvironmentLight stranger(Matrix4(), Color(1));
   CHECK(set.probability(&stranger) == 0);
   // A sweep of u: each light's share of [0, 1) is its probability.
   constexpr int kN = 60000;
@@ -735,21 +737,21 @@ TEST_CASE("LightSet: choices in proportion to power", "[shading][lights]") {
   CHECK(std::abs(counts[2] - 3 * kN / 6) <= 1);
 
   SECTION("all powers zero: uniform") {
-    const shading::PointLight d({}, Color(0)), e({}, Color(0));
+    const EnvironmentLight d(Matrix4(), Color(0)), e(Matrix4(), Color(0));
     const LightSet zero({&d, &e}, 1);
     CHECK(zero.probability(&d) == 0.5f);
     CHECK(zero.choose(0.75f).light == &e);
   }
   SECTION("an infinite power is the largest, not nothing") {
-    const shading::PointLight huge({}, Color(3e38f));
+    const EnvironmentLight huge(Matrix4(), Color(3e38f));
     const LightSet set2({&a, &huge}, 1);
     CHECK(set2.probability(&huge) > 0.99f);
   }
-  SECTION("a bad scene radius still lets distant lights be chosen") {
-    const shading::DistantLight sun({0, 0, 1}, Color(1));
+  SECTION("a bad scene radius still lets environment lights be chosen") {
+    const AreaLight lamp(disk({0, 0, 1}, 0.5f, {0, 0, -1}), Color(1), false, 1);
     for (float radius : {0.0f, -1.0f, kNaN, kInf}) {
-      const LightSet set3({&a, &sun}, radius);
-      CHECK(set3.probability(&sun) > 0);
+      const LightSet set3({&lamp, &a}, radius);
+      CHECK(set3.probability(&a) > 0);
     }
   }
   SECTION("empty") {
@@ -759,6 +761,32 @@ TEST_CASE("LightSet: choices in proportion to power", "[shading][lights]") {
     CHECK_FALSE(empty.emission({}, {0, 0, 1}).light);
     CHECK_FALSE(empty.sample({}, 0.5f, {0.5f, 0.5f}).light);
   }
+}
+
+TEST_CASE("LightSet: delta lights are listed apart and never chosen", "[shading][lights]") {
+  const shading::PointLight bulb({0, 0, 0}, Color(1000));
+  const shading::DistantLight sun({0, 0, 1}, Color(1000)), sun2({0, 1, 0}, Color(1));
+  const EnvironmentLight sky(Matrix4(), Color(0.01f));
+  const LightSet set({&bulb, &sun, &sky, &sun, &sun2}, 10);
+  CHECK_FALSE(set.empty());
+  REQUIRE(set.deltaLights().size() == 3);
+  CHECK(set.deltaLights()[0] == &bulb);
+  CHECK(set.deltaLights()[1] == &sun);
+  CHECK(set.deltaLights()[2] == &sun2);
+  REQUIRE(set.sampledLights().size() == 1);
+  CHECK(set.probability(&sky) == 1);
+  CHECK(set.probability(&sun) == 0);
+  for (float u : {0.0f, 0.5f, 0.999f}) {
+    CHECK(set.choose(u).light == &sky);
+    CHECK(set.sample({}, u, {0.5f, 0.5f}).light == &sky);
+  }
+
+  const LightSet deltasOnly({&bulb, &sun}, 10);
+  CHECK_FALSE(deltasOnly.empty());
+  CHECK(deltasOnly.sampledLights().empty());
+  CHECK_FALSE(deltasOnly.choose(0.5f).light);
+  CHECK_FALSE(deltasOnly.sample({1, 1, 1}, 0.5f, {0.5f, 0.5f}).light);
+  CHECK_FALSE(deltasOnly.emission({1, 1, 1}, {0, 0, 1}).light);
 }
 
 TEST_CASE("LightSet: emission() finds the nearest light, then the environment",
