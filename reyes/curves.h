@@ -97,6 +97,7 @@ class CurvesData {
   // The union of the bounds of the curves at positions [first, last) of the spatial order.
   Bound3 bound(size_t first, size_t last) const;
   bool hasNormals() const { return N_.has_value(); }
+  bool hasOpacity() const { return Os_.has_value(); }
 
   // v in [0, 1] runs along the whole curve, spread uniformly over its segments.
   SegmentPoint locate(size_t curveIndex, float v) const;

@@ -81,6 +81,7 @@ struct Object {
   std::vector<float> controlPoints;    // x y z radius per control point, padded
   std::vector<uint32_t> segmentStart;  // first control point of each segment
   std::vector<float> normals;          // x y z per control point (oriented ribbons), padded
+  Color uniformTransmission;           // 1 - the attributes' Os, for curves without an Os primvar
 
   // Surfaces.
   std::shared_ptr<const ParametricSurface> surface;
@@ -94,10 +95,15 @@ struct Object {
   uint32_t element(uint32_t primID) const {
     return curves ? curves->curve(segments[primID].curve).requestIndex : kAnyElement;
   }
-  // 1 - Os at Embree's parameter u of a curve piece.
+  // 1 - Os at Embree's parameter u of a curve piece. Without an Os primitive variable it is the
+  // same everywhere, and known without reading the piece: most hair is opaque, and a shadow ray
+  // that stops at its first hit then touches no memory of the curve it hit.
   Color transmission(uint32_t primID, float u) const {
+    if (!curves->hasOpacity()) return uniformTransmission;
     const SegmentRef s = segments[primID];
-    const Color os = curves->opacity(s.curve, {s.segment, s.t(u)}, attributes->opacity);
+    return transmissionOf(curves->opacity(s.curve, {s.segment, s.t(u)}, attributes->opacity));
+  }
+  static Color transmissionOf(Color os) {
     return {1 - std::clamp(os.r, 0.f, 1.f), 1 - std::clamp(os.g, 0.f, 1.f),
             1 - std::clamp(os.b, 0.f, 1.f)};
   }
@@ -656,6 +662,7 @@ std::unique_ptr<RayScene> RayScene::build(std::span<const std::unique_ptr<Primit
     object.attributes = std::move(source.attributes);
     if (source.curves) {
       object.curves = std::move(source.curves);
+      object.uniformTransmission = Object::transmissionOf(object.attributes->opacity);
       convertCurves(object);
     } else {
       object.surface = std::move(source.surface);
