@@ -590,16 +590,13 @@ TEST_CASE("Illuminate turns a light off for one object and leaves it on for the 
 
 // ---- Indirect light ---------------------------------------------------------------------------
 
-// Fails for mis (both BSDF samplings); light and bsdf alone pass. Measured mean radiance over
-// the image against L (1 + Kd + ... + Kd^D) = 1.5, 1.75, 1.875 (red channel): mis with importance
-// sampling 1.748, 2.060, 2.215; with uniform sampling 1.911 at D = 1; light 1.4985, 1.7479,
-// 1.8729; bsdf 1.4986, 1.7482, 1.8729. The BSDF samples of a point on the sphere find the light
-// they see with LightSet::emission() from the point itself, and inward directions first meet
-// the point's own tessellated triangle, a chord error away (t ~ 0.001, inside the surface's
-// selfDistance of 0.012), whose solid-angle density is tiny: their MIS weight is ~1. The light
-// samples of the same directions reach the far side of the sphere, because shadow rays ignore
-// that same own-triangle hit, and keep their weight too: both count. (Looking up the emission
-// from past selfDistance along the sample, in a scratch build, gives mis 1.4993, 1.7489, 1.8736.)
+// Guards against an emitter finding itself. A BSDF sample of a point on the sphere looks for the
+// light it sees from past the point's own surface (its selfDistance), where its shadow ray
+// starts. Looked up from the point itself, inward directions met the point's own tessellated
+// triangle a chord error away (t ~ 0.001, inside the selfDistance of 0.012), whose tiny
+// solid-angle density gave them an MIS weight of ~1, while the light samples of the same
+// directions reached the far side and kept theirs too: mis came out 1.748, 2.060 and 2.215
+// against 1.5, 1.75 and 1.875 (red channel), and light and bsdf alone were right.
 TEST_CASE("inside an emitting matte sphere every bounce adds Kd^k L",
           "[render][lighting][indirect]") {
   // A furnace: the camera at the centre of a closed sphere that emits L from both sides and
