@@ -114,7 +114,7 @@ class DirectLightingBatch {
           light->isDelta() || !mis_ ? 1.0f : powerHeuristic(s.pdf, scattering_[k].pdf);
       const Color c = scattering_[k].value * s.Li * (weight * scale / s.pdf);
       pending_.add(static_cast<uint32_t>(index), c,
-                   spawnRay(p, s.wi, s.distance * kShadowRayReach, light->object()), stats_);
+                   spawnRayTo(p, s.wi, s.distance, kShadowRayReach, light->object()), stats_);
     }
   }
 

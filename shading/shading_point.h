@@ -61,4 +61,21 @@ inline Ray spawnRay(const ShadingPoint& p, Vec3 wi, float tMax, uint32_t target 
   return ray;
 }
 
+// A shadow ray from a shading point to the point `distance` along wi (a point sampled on a
+// light), reaching `reach` of the way there; for an infinite distance, spawnRay's. A surface
+// point's ray leaves from beside P, so it is aimed at the light's point itself: parallel to wi
+// it would end beside that point and, where the light is seen edge-on, inside the light, which
+// then blocks it (a sphere light lost 0.5% of its light so).
+inline Ray spawnRayTo(const ShadingPoint& p, Vec3 wi, float distance, float reach,
+                      uint32_t target = kNoObject) {
+  Ray ray = spawnRay(p, wi, distance * reach, target);
+  if (!std::isfinite(distance) || ray.origin == p.P) return ray;
+  const Vec3 toLight = p.P + wi * distance - ray.origin;
+  const float length = shading::length(toLight);
+  if (!(length > 0) || !std::isfinite(length)) return ray;
+  ray.direction = toLight / length;
+  ray.tMax = length * reach;
+  return ray;
+}
+
 }  // namespace shading

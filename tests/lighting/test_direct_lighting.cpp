@@ -1,6 +1,7 @@
 // shading/direct_lighting.h: the estimators against answers known in closed form or by
 // quadrature, for every strategy and both BSDF samplings.
 #include <catch2/catch.hpp>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -193,6 +194,36 @@ TEST_CASE("Delta lights beside an environment add their light exactly, one shado
       CHECK(stats.bsdfSamples == 0);
     }
   }
+}
+
+TEST_CASE("A shadow ray toward a point on a light ends just short of that point",
+          "[lighting][direct]") {
+  // A surface point's ray leaves from beside P; it must still reach the sampled point on the
+  // light, not a point beside it (which, where the light is seen edge-on, lies inside it).
+  const Vec3 wi = shading::normalize(Vec3{1, 0.2f, 0.05f});
+  constexpr float kDistance = 7, kReach = 1 - 1e-4f;
+  ShadingPoint surface;
+  surface.P = {30, -20, 12};
+  surface.Ng = {0, 0, 1};
+  ShadingPoint fibre = surface;
+  fibre.tangent = {0, 1, 0};
+  fibre.width = 0.01f;
+  for (const ShadingPoint& p : {surface, fibre}) {
+    INFO((p.isFibre() ? "fibre" : "surface"));
+    const Vec3 onLight = p.P + wi * kDistance;
+    const shading::Ray r = shading::spawnRayTo(p, wi, kDistance, kReach, 3);
+    const Vec3 end = r.origin + r.direction * (r.tMax / kReach);
+    CHECK(shading::length(end - onLight) < 1e-5f * kDistance);
+    CHECK(shading::length(r.direction) == Approx(1).epsilon(1e-6));
+    CHECK(r.target == 3);
+    CHECK(r.self == p.geometry);
+  }
+  CHECK(shading::spawnRayTo(surface, wi, kDistance, kReach).origin != surface.P);
+  // Toward a light at infinity the direction is the sample's.
+  const shading::Ray far =
+      shading::spawnRayTo(surface, wi, std::numeric_limits<float>::infinity(), kReach);
+  CHECK(far.direction == wi);
+  CHECK(far.tMax == std::numeric_limits<float>::infinity());
 }
 
 TEST_CASE("Shadow rays scale every contribution by the transmittance", "[lighting][direct]") {

@@ -262,6 +262,47 @@ TEST_CASE("a matte plane under a square area light shows Kd*Cs*L*F", "[render][l
   }
 }
 
+TEST_CASE("a matte plane under a sphere light shows Kd*Cs*L*(r/d)^2*cos(theta)",
+          "[render][lighting]") {
+  // A sphere of radius r wholly above a point's horizon gives it the irradiance
+  // pi L (r/d)^2 cos(theta), d the distance to its centre and theta the angle to it from the
+  // normal. The light, of radius 2, floats 8 in front of the plane, which faces the camera at
+  // z = 20; pixels within 3.5 of its centre, where the camera sees the sphere, are left out.
+  // Light samples land all over the sphere and are seen only on its near side, so shadow rays
+  // from the plane must reach the sampled point itself, up to where the sphere is seen edge-on:
+  // aimed along the sample's direction from the surface point's offset origin, they ended
+  // beside it there, inside the sphere, and 1.9% of the light was lost. Pixel centres stand for
+  // their pixels (+0.06% from the curvature of the irradiance near the light); the tessellated
+  // sphere's silhouette lies within a chord error (1e-4 of its size) of the true one. At 256
+  // samples the estimators that sample the light vary by 0.05% from seed to seed (measured over
+  // 6 seeds); BSDF samples alone rarely find so small a light (2% at 64 samples), and their
+  // agreement with the others is tested on larger lights.
+  const Color L{2.0f, 1.6f, 1.2f};
+  const Vec3d centre{32, 32, 12};
+  constexpr double kRadius = 2;
+  const std::string rib =
+      scene({},
+            "AttributeBegin\n  AreaLightSource \"arealight\" 1 \"float intensity\" [2] "
+            "\"color lightcolor\" [1 0.8 0.6]\n  Translate 32 32 12\n  Sphere 2 -2 2 360\n"
+            "AttributeEnd\nIlluminate 1 1\n" +
+                std::string(kMatte) + "Polygon \"P\" [0 0 20  64 0 20  64 64 20  0 64 20]\n");
+  const auto pixelCentre = [](int x, int y) { return Vec3d{x + 0.5, 64 - y - 0.5, 20}; };
+  const auto expected = [&](int x, int y) {
+    const Vec3d toCentre = centre - pixelCentre(x, y);
+    const double d = length(toCentre), cosTheta = -toCentre.z / d;
+    return kCs * kKd * L * static_cast<float>(kRadius * kRadius / (d * d) * cosTheta);
+  };
+  const auto plane = [&](int x, int y) {
+    const Vec3d p = pixelCentre(x, y);
+    return std::hypot(p.x - centre.x, p.y - centre.y) >= 3.5;
+  };
+  for (const Estimator& e : {kEstimators[0], kEstimators[1], kEstimators[3]}) {
+    INFO(e.strategy << ", " << e.sampling);
+    const auto r = render(rib, with(e, 256));
+    checkRelative(compare(r.image, plane, expected), 0.003, 4000);
+  }
+}
+
 // ---- A lone strand ----------------------------------------------------------------------------
 
 namespace {
