@@ -65,7 +65,7 @@ inline Ray spawnRay(const ShadingPoint& p, Vec3 wi, float tMax, uint32_t target 
 // light), reaching `reach` of the way there; for an infinite distance, spawnRay's. A surface
 // point's ray leaves from beside P, so it is aimed at the light's point itself: parallel to wi
 // it would end beside that point and, where the light is seen edge-on, inside the light, which
-// then blocks it (a sphere light lost 0.5% of its light so).
+// then blocks it (a plane near a sphere light lost 1.9% of its light so).
 inline Ray spawnRayTo(const ShadingPoint& p, Vec3 wi, float distance, float reach,
                       uint32_t target = kNoObject) {
   Ray ray = spawnRay(p, wi, distance * reach, target);
