@@ -26,7 +26,10 @@
 // samples only.
 //
 // MSE is over the pixels where the reference has alpha > 0, of linear premultiplied radiance,
-// the mean of R, G and B. Each reference is the mean of two half-sample renders with different
+// the mean of R, G and B; and again over the hair pixels alone, those at least half covered by
+// visible strands (a render of the curves' coverage, RenderOptions::curveCoverage, with the same
+// pixel samples), where the ground, walls and head, sampled alike by both, do not dilute the
+// hair sampler's difference. Each reference is the mean of two half-sample renders with different
 // seeds; a quarter of their squared difference estimates the reference's own variance, which a
 // measured MSE contains and which is subtracted (and printed, as a fraction of it).
 #include <algorithm>
@@ -133,6 +136,7 @@ struct Config {
   std::string strategy;  // mis, bsdf
   int samples = 0;       // per shading point; also the paths per point when indirect
   uint64_t seed = 0;
+  bool curveCoverage = false;  // render the strands' coverage instead of radiance
 };
 
 // Premultiplied linear RGBA of the crop window.
@@ -178,6 +182,7 @@ Rendered renderOnce(const fs::path& scenePath, const Setup& setup, const Setting
     options.pixelSampleSeed = kPixelSampleSeed;
     options.threads = 0;  // all cores
     if (setup.indirect) options.indirectSamples = config.samples;
+    options.curveCoverage = config.curveCoverage;
   };
   if (!reyes::loadScene(scenePath.string(), scene, diag, overrides) || diag.errorCount() > 0)
     fail("cannot load " + scenePath.string());
@@ -253,6 +258,18 @@ Mask makeMask(const Reference& a, const Reference& b) {
   return m;
 }
 
+// The pixels of `mask` that visible strands cover at least half of.
+constexpr float kHairPixelCoverage = 0.5f;
+
+Mask hairPixels(const Image& coverage, const Mask& mask) {
+  Mask m;
+  for (const uint32_t i : mask.pixels) {
+    const float* c = &coverage.rgba[4 * i];
+    if ((c[0] + c[1] + c[2]) / 3 >= kHairPixelCoverage) m.pixels.push_back(i);
+  }
+  return m;
+}
+
 // Mean over the mask of the squared error per pixel and channel (R, G, B).
 double meanSquaredError(const Image& x, const Image& ref, const Mask& mask) {
   double sum = 0;
@@ -262,10 +279,11 @@ double meanSquaredError(const Image& x, const Image& ref, const Mask& mask) {
       sum += d * d;
     }
   }
-  return sum / (3.0 * double(mask.pixels.size()));
+  return mask.pixels.empty() ? 0 : sum / (3.0 * double(mask.pixels.size()));
 }
 
 double meanVariance(const Reference& ref, const Mask& mask) {
+  if (mask.pixels.empty()) return 0;
   double sum = 0;
   for (const uint32_t i : mask.pixels)
     sum += ref.variance[i];
@@ -305,7 +323,8 @@ std::vector<std::string> testedStrategies(const Setup& setup, const Settings& se
 
 // One sampler at one sample count over the seeds.
 struct Series {
-  std::vector<double> mse;  // reference variance subtracted
+  std::vector<double> mse;      // reference variance subtracted
+  std::vector<double> hairMse;  // the same over the hair pixels
   std::vector<double> seconds, cpuSeconds, shadeSeconds;
   uint64_t shadowRays = 0, indirectRays = 0, nonfinite = 0;
   Image first;  // the render of the first seed, for the picture
@@ -316,7 +335,7 @@ struct SetupResult {
   const Setup* setup = nullptr;
   std::string strategy;
   int maxDepth = 1;
-  Mask mask;
+  Mask mask, hairMask;
   Reference refImportance, refUniform;
   double varianceImportance = 0, varianceUniform = 0;  // of the references, over the mask
   double referenceAgreement = 0;  // |refI - refU|^2 / (varI + varU); about 1 if both unbiased
@@ -329,13 +348,15 @@ struct SetupResult {
 
 Series measure(const fs::path& scene, const Setup& setup, const Settings& settings,
                const std::string& sampling, const std::string& strategy, int samples,
-               const Reference& ref, const Mask& mask) {
+               const Reference& ref, const Mask& mask, const Mask& hairMask) {
   const double referenceVariance = meanVariance(ref, mask);
+  const double hairReferenceVariance = meanVariance(ref, hairMask);
   Series s;
   for (int k = 0; k < settings.seeds; ++k) {
     const Config config{sampling, strategy, samples, static_cast<uint64_t>(k + 1)};
     Rendered r = renderOnce(scene, setup, settings, config);
     s.mse.push_back(meanSquaredError(r.image, ref.image, mask) - referenceVariance);
+    s.hairMse.push_back(meanSquaredError(r.image, ref.image, hairMask) - hairReferenceVariance);
     s.seconds.push_back(r.seconds);
     s.cpuSeconds.push_back(r.cpuSeconds);
     s.shadeSeconds.push_back(r.shadeSeconds);
@@ -361,6 +382,8 @@ std::vector<SetupResult> runSetup(const fs::path& dir, const Setup& setup,
   base.maxDepth = base.refImportance.maxDepth;
   base.mask = makeMask(base.refImportance, base.refUniform);
   if (base.mask.pixels.empty()) fail(std::string(setup.name) + ": the references are empty");
+  const Config coverage{"importance", "mis", 1, 0, true};
+  base.hairMask = hairPixels(renderOnce(scene, setup, settings, coverage).image, base.mask);
   base.varianceImportance = meanVariance(base.refImportance, base.mask);
   base.varianceUniform = meanVariance(base.refUniform, base.mask);
   base.referenceAgreement =
@@ -369,7 +392,6 @@ std::vector<SetupResult> runSetup(const fs::path& dir, const Setup& setup,
 
   std::vector<SetupResult> results;
   const int n = settings.samples;
-  const Mask& mask = base.mask;
   for (const std::string& strategy : testedStrategies(setup, settings)) {
     SetupResult r = base;
     r.strategy = strategy;
@@ -378,7 +400,7 @@ std::vector<SetupResult> runSetup(const fs::path& dir, const Setup& setup,
     const auto series = [&](const char* sampling, int samples) {
       const Reference& ref =
           std::string_view(sampling) == "uniform" ? r.refImportance : r.refUniform;
-      return measure(scene, setup, settings, sampling, strategy, samples, ref, mask);
+      return measure(scene, setup, settings, sampling, strategy, samples, ref, r.mask, r.hairMask);
     };
     progress("ISHair, " + strategy);
     r.importanceN = series("importance", n);
@@ -536,6 +558,9 @@ struct Figures {
   // Relative standard error of ratio(), from the spread of both MSEs over the seeds: the MSE of
   // one render is dominated by its rarest bright samples, so few seeds leave ratios uncertain.
   double ratioError;
+  // The same MSEs over the hair pixels alone (0 when there are none), and U/I's error there.
+  double hairIn, hairUn, hairU4n, hairTabulatedN;
+  double hairRatioError;
   double ratio() const { return un / in; }                       // at equal samples N
   double ratio4N() const { return i4n > 0 ? u4n / i4n : 0; }     // at equal samples 4N
   double versusUniform4N() const { return u4n / in; }            // >= 1: ISHair(N) as good
@@ -543,6 +568,8 @@ struct Figures {
   double efficiency4N() const { return (u4n * tu4n) / (i4n * ti4n); }
   double fallI() const { return in / i4n; }  // MSE(N) / MSE(4N)
   double fallU() const { return un / u4n; }
+  double hairRatio() const { return hairUn / hairIn; }
+  double hairVersusUniform4N() const { return hairU4n / hairIn; }
 };
 
 // Relative standard error of the mean of a series.
@@ -561,7 +588,12 @@ Figures figures(const SetupResult& r) {
           median(r.uniformN.cpuSeconds),
           median(r.uniform4N.cpuSeconds),
           r.hasYardstick() ? spread(r.tabulatedN.mse).mean : 0.0,
-          std::hypot(relativeError(r.importanceN.mse), relativeError(r.uniformN.mse))};
+          std::hypot(relativeError(r.importanceN.mse), relativeError(r.uniformN.mse)),
+          spread(r.importanceN.hairMse).mean,
+          spread(r.uniformN.hairMse).mean,
+          spread(r.uniform4N.hairMse).mean,
+          r.hasYardstick() ? spread(r.tabulatedN.hairMse).mean : 0.0,
+          std::hypot(relativeError(r.importanceN.hairMse), relativeError(r.uniformN.hairMse))};
 }
 
 bool hasFourTimesTarget(const SetupResult& r) {
@@ -640,6 +672,17 @@ void printSetup(const SetupResult& r, const Settings& settings) {
       "   MSE(N)/MSE(4N): ISHair %.2f, uniform %.2f (4 for independent samples, more "
       "with stratification; well below 4 would mean a bias or a noise floor)\n",
       f.fallI(), f.fallU());
+  if (!r.hairMask.pixels.empty()) {
+    std::printf(
+        "   over the %zu hair pixels (>= %.0f%% covered by strands): MSE uniform/ISHair %.2f "
+        "(+-%.0f%%), uniform(4N)/ISHair(N) %.2f",
+        r.hairMask.pixels.size(), 100 * kHairPixelCoverage, f.hairRatio(), 100 * f.hairRatioError,
+        f.hairVersusUniform4N());
+    if (r.hasYardstick())
+      std::printf(", uniform/tabulated %.2f, ISHair/tabulated %.2f", f.hairUn / f.hairTabulatedN,
+                  f.hairIn / f.hairTabulatedN);
+    std::printf("\n");
+  }
   const uint64_t nonfinite = r.importanceN.nonfinite + r.importance4N.nonfinite +
                              r.uniformN.nonfinite + r.uniform4N.nonfinite + r.tabulatedN.nonfinite;
   if (nonfinite > 0)
@@ -754,9 +797,10 @@ int run(const std::vector<std::string>& args) {
 
   std::printf("\n== summary (N = %d; MSE means over %d seeds; time ratios of CPU seconds)\n",
               settings.samples, settings.seeds);
-  std::printf("%-8s %5s %-8s %11s %11s %8s %5s %11s %9s %10s %8s %8s %8s %11s\n", "setup", "depth",
-              "strategy", "MSE ISHair", "MSE unif", "U/I", "+-", "U(4N)/I(N)", "time I/U",
-              "effic I/U", "1/N I", "1/N U", "U/T", "U(4N)/T(N)");
+  std::printf("%-8s %5s %-8s %11s %11s %8s %5s %11s %9s %10s %8s %8s %8s %11s %8s %5s %8s\n",
+              "setup", "depth", "strategy", "MSE ISHair", "MSE unif", "U/I", "+-", "U(4N)/I(N)",
+              "time I/U", "effic I/U", "1/N I", "1/N U", "U/T", "U(4N)/T(N)", "hair U/I", "+-",
+              "hair U/T");
   for (const SetupResult& r : results) {
     const Figures f = figures(r);
     std::printf("%-8s %5d %-8s %11.3e %11.3e %8.2f %4.0f%% %11.2f %9.2f %10.2f %8.2f %8.2f",
@@ -764,13 +808,21 @@ int run(const std::vector<std::string>& args) {
                 f.ratio(), 100 * f.ratioError, f.versusUniform4N(), f.tin / f.tun, f.efficiency(),
                 f.fallI(), f.fallU());
     if (r.hasYardstick())
-      std::printf(" %8.2f %11.2f\n", f.un / f.tabulatedN, f.u4n / f.tabulatedN);
+      std::printf(" %8.2f %11.2f", f.un / f.tabulatedN, f.u4n / f.tabulatedN);
     else
-      std::printf(" %8s %11s\n", "-", "-");
+      std::printf(" %8s %11s", "-", "-");
+    if (r.hairMask.pixels.empty())
+      std::printf(" %8s %5s %8s\n", "-", "", "-");
+    else if (r.hasYardstick())
+      std::printf(" %8.2f %4.0f%% %8.2f\n", f.hairRatio(), 100 * f.hairRatioError,
+                  f.hairUn / f.hairTabulatedN);
+    else
+      std::printf(" %8.2f %4.0f%% %8s\n", f.hairRatio(), 100 * f.hairRatioError, "-");
   }
   std::printf(
       "+-: relative standard error of U/I over the seeds. T: the tabulated yardstick, samples "
-      "in proportion to f cos: what perfect BSDF sampling would give\n");
+      "in proportion to f cos: what perfect BSDF sampling would give. hair: over the pixels at "
+      "least half covered by strands\n");
   std::printf("\nacceptance targets (issue):\n");
   bool fourAll = true, beatAll = true, effAll = true;
   std::string fourSetups;

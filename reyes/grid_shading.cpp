@@ -124,6 +124,21 @@ void addEmission(ShadingGrid& g, const Camera& camera, const SceneLighting& ligh
     g.Ci[i] += lighting.emitted(*g.attributes, g.N[i], camera.toViewer(g.P[i]));
 }
 
+// Ci *= Oi, as a RenderMan shader leaves it; a point whose colour or opacity is not finite is
+// dropped (made transparent) and counted.
+void premultiply(ShadingGrid& g, ShadingStats& stats) {
+  const size_t n = g.pointCount();
+  for (size_t i = 0; i < n; ++i) {
+    if (!g.Ci[i].isFinite() || !g.Oi[i].isFinite()) {
+      g.Ci[i] = {};
+      g.Oi[i] = {};
+      ++stats.nonfiniteResults;
+    }
+    g.Ci[i] = g.Ci[i] * g.Oi[i];
+  }
+  stats.shadingPoints += n;
+}
+
 }  // namespace
 
 void shadeGrid(ShadingGrid& g, const Camera& camera, const SceneLighting& lighting,
@@ -136,15 +151,14 @@ void shadeGrid(ShadingGrid& g, const Camera& camera, const SceneLighting& lighti
   else
     shadeLit(g, camera, lighting, stats);
   addEmission(g, camera, lighting);
-  for (size_t i = 0; i < n; ++i) {
-    if (!g.Ci[i].isFinite() || !g.Oi[i].isFinite()) {
-      g.Ci[i] = {};
-      g.Oi[i] = {};
-      ++stats.nonfiniteResults;
-    }
-    g.Ci[i] = g.Ci[i] * g.Oi[i];
-  }
-  stats.shadingPoints += n;
+  premultiply(g, stats);
+}
+
+void shadeCurveCoverage(ShadingGrid& g, ShadingStats& stats) {
+  const Color coverage = g.kind == GridKind::CurveStrip ? Color{1, 1, 1} : Color{};
+  g.Ci.assign(g.pointCount(), coverage);
+  g.Oi = g.Os;
+  premultiply(g, stats);
 }
 
 }  // namespace reyes

@@ -33,4 +33,9 @@ struct ShadingStats {
 void shadeGrid(ShadingGrid& grid, const Camera& camera, const SceneLighting& lighting,
                ShadingStats& stats);
 
+// Fills grid.Oi as shadeGrid does and grid.Ci with the grid's coverage by curves: Oi on a curve
+// strip, 0 on a surface, so that the hidden image's colour is the share of each pixel covered by
+// visible curves (surfaces in front of them hide them, as in the image). Lights are not used.
+void shadeCurveCoverage(ShadingGrid& grid, ShadingStats& stats);
+
 }  // namespace reyes

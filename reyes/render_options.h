@@ -33,6 +33,11 @@ struct RenderOptions {
   std::string bsdfSampling = "importance";
   int maxDepth = 1;
   int indirectSamples = 4;
+
+  // Not a RIB option: programs set it (bench_lighting) to render each pixel's coverage by curves
+  // instead of its radiance (shadeCurveCoverage in reyes/grid_shading.h), with the same pixel
+  // samples, so that an error can be measured over the pixels the hair covers.
+  bool curveCoverage = false;
 };
 
 inline shading::BsdfSampling bsdfSamplingOf(const RenderOptions& o) {

@@ -257,7 +257,10 @@ class BucketRenderer {
       stats.diceSeconds += secondsSince(start);
       if (!grid || grid->pointCount() == 0) return;
       const auto shadeStart = Clock::now();
-      shadeGrid(*grid, scene_.camera, lighting_, stats.shading);
+      if (scene_.options.curveCoverage)
+        shadeCurveCoverage(*grid, stats.shading);
+      else
+        shadeGrid(*grid, scene_.camera, lighting_, stats.shading);
       projectToRaster(scene_.camera, *grid, grid->raster);  // once, for every bucket
       stats.shadeSeconds += secondsSince(shadeStart);
       ++stats.grids;

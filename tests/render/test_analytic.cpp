@@ -252,6 +252,46 @@ TEST_CASE("semi-transparent strands composite front to back", "[render][analytic
   CHECK(greenOnly.a == Approx(0.5).margin(1e-5));
 }
 
+TEST_CASE("curve coverage: a strand's share of each pixel, hidden where a surface is in front",
+          "[render][analytic][opacity]") {
+  // A lit hair strand (Os 0.5, rows 12..15) over a matte backdrop at z = 5, with an opaque card
+  // at z = 2 in front of the right half of the image.
+  const std::string rib =
+      "version 3.04\nFormat 32 32 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nShadingRate 1\n"
+      "Projection \"orthographic\"\nScreenWindow 0 32 0 32\nWorldBegin\n" +
+      std::string(kLightFromTheEye) +
+      "Surface \"matte\"\nPolygon \"P\" [0 0 5  32 0 5  32 32 5  0 32 5]\n"
+      "Polygon \"P\" [16 0 2  32 0 2  32 32 2  16 32 2]\n"
+      "AttributeBegin\nOpacity [0.5 0.5 0.5]\nSurface \"hair\"\n"
+      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [2 18 3  30 18 3] \"constantwidth\" [4]\n"
+      "AttributeEnd\nWorldEnd\n";
+  const auto lit = renderRib(rib);
+  const auto coverage =
+      renderRib(rib, [](reyes::Camera&, reyes::RenderOptions& o) { o.curveCoverage = true; });
+  REQUIRE(lit.errors == 0);
+  REQUIRE(coverage.errors == 0);
+  CHECK(coverage.stats.shading.lighting.shadowRays == 0);
+  const auto check = [&](int x, int y, float expected) {
+    INFO("pixel " << x << ", " << y);
+    const reyes::Pixel& p = coverage.image.at(x, y);
+    CHECK(p.r == Approx(expected).margin(1e-5));
+    CHECK(p.g == Approx(expected).margin(1e-5));
+    CHECK(p.b == Approx(expected).margin(1e-5));
+    CHECK(p.a == Approx(1).margin(1e-5));
+  };
+  check(8, 13, 0.5f);  // the strand, half opaque, over the backdrop
+  check(8, 4, 0);      // the backdrop alone
+  check(24, 13, 0);    // the card in front of the strand
+  // The same pixel samples as the lit image: alpha is the same everywhere.
+  bool litHair = false;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      CHECK(coverage.image.at(x, y).a == lit.image.at(x, y).a);
+      litHair = litHair || lit.image.at(x, y).r != lit.image.at(x, 4).r;
+    }
+  CHECK(litHair);
+}
+
 TEST_CASE("Sides 1 hides the back of a surface, Sides 2 shows it", "[render][analytic]") {
   // The camera at the centre of a sphere sees only its inside: the back of a surface whose
   // front is outside. From outside, the front is seen with either setting.
