@@ -570,6 +570,7 @@ struct Figures {
   double fallU() const { return un / u4n; }
   double hairRatio() const { return hairUn / hairIn; }
   double hairVersusUniform4N() const { return hairU4n / hairIn; }
+  double hairEfficiency() const { return (hairUn * tun) / (hairIn * tin); }
 };
 
 // Relative standard error of the mean of a series.
@@ -675,9 +676,9 @@ void printSetup(const SetupResult& r, const Settings& settings) {
   if (!r.hairMask.pixels.empty()) {
     std::printf(
         "   over the %zu hair pixels (>= %.0f%% covered by strands): MSE uniform/ISHair %.2f "
-        "(+-%.0f%%), uniform(4N)/ISHair(N) %.2f",
+        "(+-%.0f%%), uniform(4N)/ISHair(N) %.2f, efficiency ISHair/uniform %.2f",
         r.hairMask.pixels.size(), 100 * kHairPixelCoverage, f.hairRatio(), 100 * f.hairRatioError,
-        f.hairVersusUniform4N());
+        f.hairVersusUniform4N(), f.hairEfficiency());
     if (r.hasYardstick())
       std::printf(", uniform/tabulated %.2f, ISHair/tabulated %.2f", f.hairUn / f.hairTabulatedN,
                   f.hairIn / f.hairTabulatedN);
