@@ -1,12 +1,25 @@
 find_package(Catch2 CONFIG REQUIRED)
 include(Catch)
 
-# One Catch2 executable per module; tests tagged [slow] get the ctest label "slow".
+# One Catch2 executable per module; tests tagged [slow] get the ctest label "slow". The slow
+# tier is discovered only in modules whose sources mention the tag (Catch2 warns about an
+# executable with no tests for the spec); editing a source re-runs this check.
 function(add_catch_tests name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain)
   catch_discover_tests(${name} TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
-  catch_discover_tests(${name} TEST_SPEC "[slow]" PROPERTIES LABELS slow TIMEOUT 1800)
+  set(has_slow_tests FALSE)
+  foreach(source IN LISTS ARGN)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})
+    file(READ ${source} text)
+    string(FIND "${text}" "[slow]" at)
+    if(NOT at EQUAL -1)
+      set(has_slow_tests TRUE)
+    endif()
+  endforeach()
+  if(has_slow_tests)
+    catch_discover_tests(${name} TEST_SPEC "[slow]" PROPERTIES LABELS slow TIMEOUT 1800)
+  endif()
 endfunction()
 add_subdirectory(embedding)
 add_subdirectory(rib)
