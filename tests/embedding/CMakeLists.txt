@@ -1,5 +1,16 @@
-# The README's embedding example must build against shading/ and hair/ alone and run.
-add_executable(embed_hair_bsdf embed_hair_bsdf.cpp)
-target_link_libraries(embed_hair_bsdf PRIVATE hair)
-add_test(NAME embedding.hair_bsdf COMMAND embed_hair_bsdf)
-set_tests_properties(embedding.hair_bsdf PROPERTIES LABELS fast)
+# The README's embedding examples must build against shading/ and hair/ alone, run, and be what
+# the README shows.
+add_executable(readme_example_check readme_example_check.cpp)
+
+function(add_embedding_example name heading)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE hair)
+  add_test(NAME embedding.${name} COMMAND ${name})
+  add_test(NAME embedding.${name}_in_readme
+           COMMAND readme_example_check ${PROJECT_SOURCE_DIR}/README.md ${heading}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  set_tests_properties(embedding.${name} embedding.${name}_in_readme PROPERTIES LABELS fast)
+endfunction()
+
+add_embedding_example(embed_hair_bsdf "### Embedding the BSDF")
+add_embedding_example(embed_hair_lighting "### Embedding the lighting")
