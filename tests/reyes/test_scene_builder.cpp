@@ -513,7 +513,7 @@ TEST_CASE("primitives get keys from their request index") {
 
 // ---- Lights -------------------------------------------------------------------------------
 
-TEST_CASE("lights are recorded and on where declared; Illuminate switches them per block") {
+TEST_CASE("lights are recorded and on where declared, and Illuminate switches them per block") {
   std::unique_ptr<Loaded> loaded = load(R"(WorldBegin
 LightSource "distantlight" 1 "float intensity" [2]
 AttributeBegin

@@ -191,7 +191,8 @@ TEST_CASE("numbers too small for a double are zero", "[rib][tokenizer]") {
   CHECK(numberOf("1e-99999999999999999999") == 0);
 }
 
-TEST_CASE("string escapes \\n \\r \\t \\b \\f \\\\ \\\"", "[rib][tokenizer]") {
+TEST_CASE("string escapes: newline, return, tab, backspace, form feed, backslash, quote",
+          "[rib][tokenizer]") {
   CHECK(stringOf(R"("a\nb\rc\td\be\ff\\g\"h")") == "a\nb\rc\td\be\ff\\g\"h");
 }
 
@@ -203,7 +204,7 @@ TEST_CASE("octal escapes take one to three digits", "[rib][tokenizer]") {
   CHECK(stringOf(R"("\377")") == "\377");
 }
 
-TEST_CASE("an octal escape above \\377 is an error", "[rib][tokenizer]") {
+TEST_CASE("an octal escape above 377 is an error", "[rib][tokenizer]") {
   Diagnostics diag;
   std::vector<Lexed> tokens = lex(R"(A "ab\777" B)", diag);
   CHECK(diag.str() == "t.rib:1:6: error: octal escape \"\\777\" is out of range (at most \\377)\n");

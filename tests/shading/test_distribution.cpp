@@ -48,7 +48,7 @@ TEST_CASE("Distribution1D: integral, probabilities and densities", "[shading][di
   CHECK(d.density(kNaN) == 0);
 }
 
-TEST_CASE("Distribution1D: samples stay in [0, 1), in the cell they report, never a zero cell",
+TEST_CASE("Distribution1D: samples lie in 0 <= u < 1, in the cell they report, never a zero cell",
           "[shading][distribution]") {
   const std::vector<float> f{1, 3, 0, 4, 0, 0, 2};
   const Distribution1D d(f);

@@ -275,7 +275,7 @@ TEST_CASE("DistantLight: a fixed direction and irradiance", "[shading][lights]")
   CHECK(s.distance == kInf);
   CHECK(light.isDelta());
   CHECK_FALSE(light.hit({}, {0, 0.6f, 0.8f}));
-  CHECK(light.power(2) == Approx(kPi * 4 * shading::luminance(Color(2, 1, 0.5f))));
+  CHECK(light.power(2) == 0);  // delta lights take no share of the light samples
 
   const shading::DistantLight noDirection({0, 0, 0}, Color(1));
   CHECK(noDirection.sample({}, {}).Li.isBlack());
@@ -292,7 +292,7 @@ TEST_CASE("PointLight: inverse-square falloff", "[shading][lights]") {
   CHECK(s.Li.b == Approx(0.5));
   CHECK(s.pdf == 1);
   CHECK(s.distance == Approx(2));
-  CHECK(light.power(100) == Approx(4 * kPi * shading::luminance(Color(8, 4, 2))));
+  CHECK(light.power(100) == 0);
   const LightSample at = light.sample({0, 0, 2}, {});
   CHECK(at.pdf == 0);
   CHECK(at.Li.isFinite());
