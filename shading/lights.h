@@ -157,8 +157,13 @@ struct AreaLightShape {
 
 // Radiance `intensity * lightcolor` from the front side of its shape (both sides if twosided).
 // Spheres are sampled by the solid angle of their cone (by area from inside); triangles and
-// disks by area, the density converted to solid angle. A one-sided light seen from behind still
-// samples (pdf as drawn) with Li = 0.
+// disks by area, the density converted to solid angle. Triangles that fill most of their
+// bounding ball (a tessellated sphere: at least 90% of its surface area) are sampled like a
+// sphere from points clear of that ball: a direction uniform in its cone, the nearest triangle
+// along it the sample (directions through the sliver between ball and triangles draw nothing).
+// Every sample is then a point the light shows, with a density that hardly varies, where by
+// area more than half of them would fall on the far side. A one-sided light seen from behind
+// still samples (pdf as drawn) with Li = 0.
 //
 // hit() intersects the shape analytically (triangles through a BVH) and reports the nearest
 // point with t > 0 and the density of that point. That is the density light sampling gives the
@@ -192,14 +197,23 @@ class AreaLight final : public Light {
     Vec3 lo, hi;
     uint32_t first = 0, count = 0;
   };
+  struct Ball {
+    Vec3 centre;
+    float radius = 0;       // 0: none
+    float innerRadius = 0;  // no triangle comes nearer the centre
+  };
   void buildTriangles();
+  bool samplesTrianglesByCone(Vec3 p) const;
   uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
                     const std::vector<Vec3>& centroids, const std::vector<Vec3>& vertices);
   std::optional<SurfacePoint> intersect(Vec3 p, Vec3 wi, float tMin, float* t) const;
-  std::optional<SurfacePoint> intersectTriangles(Vec3 p, Vec3 wi, float tMin, float* t) const;
+  std::optional<SurfacePoint> intersectTriangles(Vec3 p, Vec3 wi, float tMin, float tMax,
+                                                 float* t) const;
+  std::optional<SurfacePoint> intersectShell(Vec3 p, Vec3 wi, float tMin, float* t) const;
   std::optional<SurfacePoint> intersectSphere(Vec3 p, Vec3 wi, float tMin, float* t) const;
   std::optional<SurfacePoint> intersectDisk(Vec3 p, Vec3 wi, float tMin, float* t) const;
   LightSample sampleSphere(Vec3 p, Vec2 u) const;
+  LightSample sampleTrianglesByCone(Vec3 p, Vec2 u) const;
   LightSample fromSurfacePoint(Vec3 p, const SurfacePoint& q) const;
   float solidAnglePdf(float distance, Vec3 wi, Vec3 n) const;
   bool outsideSphere(Vec3 p) const;
@@ -214,6 +228,7 @@ class AreaLight final : public Light {
   Distribution1D triangleAreas_;
   std::vector<BvhNode> bvh_;
   Vec3 diskU_, diskV_;  // Disk: unit vectors spanning its plane
+  Ball coneBall_;       // Triangles: the ball they fill, when they are sampled by its cone
 };
 
 // The lights that illuminate a set of shading points. Delta lights (distant and point lights)

@@ -272,15 +272,15 @@ TEST_CASE("a matte plane under a sphere light shows Kd*Cs*L*(r/d)^2*cos(theta)",
   // pi L (r/d)^2 cos(theta), d the distance to its centre and theta the angle to it from the
   // normal. The light, of radius 2, floats 8 in front of the plane, which faces the camera at
   // z = 20; pixels within 3.5 of its centre, where the camera sees the sphere, are left out.
-  // Light samples land all over the sphere and are seen only on its near side, so shadow rays
-  // from the plane must reach the sampled point itself, up to where the sphere is seen edge-on:
-  // aimed along the sample's direction from the surface point's offset origin, they ended
-  // beside it there, inside the sphere, and 1.9% of the light was lost. Pixel centres stand for
-  // their pixels (+0.06% from the curvature of the irradiance near the light); the tessellated
-  // sphere's silhouette lies within a chord error (1e-4 of its size) of the true one. At 256
-  // samples the estimators that sample the light vary by 0.05% from seed to seed (measured over
-  // 6 seeds); BSDF samples alone rarely find so small a light (2% at 64 samples), and their
-  // agreement with the others is tested on larger lights.
+  // Shadow rays from the plane must reach the sampled point itself, up to where the sphere is
+  // seen edge-on: aimed along the sample's direction from the surface point's offset origin,
+  // they ended beside it there, inside the sphere, and 1.9% of the light was lost (when light
+  // samples still fell all over the sphere, by area). Pixel centres stand for their pixels
+  // (+0.06% from the curvature of the irradiance near the light); the tessellated sphere's
+  // silhouette lies within a chord error (1e-4 of its size) of the true one. At 256 samples
+  // the estimators that sample the light come out 0.12% high and vary by 0.01% from seed to
+  // seed (measured over 3 seeds); BSDF samples alone rarely find so small a light (2% at 64
+  // samples), and their agreement with the others is tested on larger lights.
   const Color L{2.0f, 1.6f, 1.2f};
   const Vec3d centre{32, 32, 12};
   constexpr double kRadius = 2;

@@ -104,6 +104,28 @@ AreaLightShape cube() {
   return triangles(std::move(t));
 }
 
+// A sphere as a renderer tessellates it: n x 2n latitude-longitude quads, facing outward. Its
+// chord error (the most the triangles lie inside the sphere) is about (pi / n)^2 / 8 of r.
+AreaLightShape tessellatedSphere(Vec3 centre, float r, int n) {
+  const auto at = [&](int i, int j) {
+    const double theta = kPi * i / n, phi = kPi * j / n;
+    return centre + Vec3{static_cast<float>(std::sin(theta) * std::cos(phi)),
+                         static_cast<float>(std::cos(theta)),
+                         static_cast<float>(std::sin(theta) * std::sin(phi))} *
+                        r;
+  };
+  std::vector<Vec3> t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 2 * n; ++j)
+      addQuad(t, at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j));
+  for (size_t k = 0; k < t.size(); k += 3) {
+    const Vec3 normal = shading::cross(t[k + 1] - t[k], t[k + 2] - t[k]);
+    if (shading::dot(normal, t[k] + t[k + 1] + t[k + 2] - centre * 3) < 0)
+      std::swap(t[k + 1], t[k + 2]);
+  }
+  return triangles(std::move(t));
+}
+
 // A 16 x 8 map whose texels all differ, with a black row and a very bright texel.
 LatLongImage testMap() {
   LatLongImage map;
@@ -216,6 +238,7 @@ std::vector<Case> cases() {
     return std::make_shared<AreaLight>(std::move(s), L, twoSided, 7);
   };
   const auto sphereLight = area(sphere({0, 0, 3}, 1));
+  const auto meshSphere = area(tessellatedSphere({0, 0, 3}, 1, 128));
   const auto diskLight = area(disk({0, 0, 2}, 1, {0, 0, -1}));
   const auto env = std::make_shared<EnvironmentLight>(
       Matrix4::rotate(30, {1, 2, 3}) * Matrix4::translate({5, 6, 7}), Color(2), testMap());
@@ -240,6 +263,16 @@ std::vector<Case> cases() {
       {"sphere, near", sphereLight, {0, 0, 1.4f}, {0, 0, 1}, 0.8},
       {"sphere, far", sphereLight, {0, 0, -17}, {0, 0, 1}, 0.06},
       {"sphere, inside at the centre", sphereLight, {0, 0, 3}, {0, 0, 1}, kPi / 2},
+      {"tessellated sphere, near", meshSphere, {0.2f, 0, 1.4f}, {-0.2f, 0, 1.6f}, 0.9},
+      {"tessellated sphere, far", meshSphere, {0, 1, -17}, {0, -1, 20}, 0.06},
+      // Inside, the triangles are sampled by area. Coarser: with 2^16 triangles the number
+      // left to place a point within its triangle has 8 bits, and 1 in 256 points would fall
+      // on a vertex, where hit() may find a neighbour.
+      {"tessellated sphere, inside",
+       area(tessellatedSphere({0, 0, 3}, 1, 16)),
+       {0.3f, 0, 3},
+       {0, 0, 1},
+       kPi / 2},
       {"sphere, inside off centre",
        area(sphere({0, 0, 3}, 1), true),
        {0.5f, 0.3f, 3.2f},
@@ -455,6 +488,19 @@ TEST_CASE("Irradiance from area lights matches closed forms", "[shading][lights]
         1 / (2 * kPi) * 2 * a / std::sqrt(1 + a * a) * std::atan(a / std::sqrt(1 + a * a));
     const AreaLight light(squareFacingDown(1, 0.5f), Color(L), false, 0);
     checkIrradiance(irradiance(light, {0, 0, 0}, {0, 0, 1}, kN, 3), kPi * L * 4 * corner);
+  }
+  SECTION("tessellated sphere facing the point: pi L (R / d)^2, nearly every sample seen") {
+    // Sampled through the ball's cone, a sample's estimate varies with cos theta across the
+    // cone (1 % here) and is 0 for the few directions through the sliver between sphere and
+    // triangles (about as much again): 2.3 % per sample. By area, most samples would fall on
+    // the far side and the rest with a density far from the solid angle's (over 100 %). The
+    // triangles lie inside the sphere by up to 8e-5 r (n = 128), so they show a little less.
+    const AreaLight light(tessellatedSphere({0, 3, 0}, 0.8f, 128), Color(L), false, 0);
+    const Estimate e = irradiance(light, {0, 0, 0}, {0, 1, 0}, kN, 2);
+    const double exact = kPi * L * 0.64 / 9;
+    INFO("estimate " << e.mean << " +- " << e.standardError << ", exact " << exact);
+    CHECK(std::abs(e.mean - exact) <= 4 * e.standardError + 4e-4 * exact);
+    CHECK(e.standardError * std::sqrt(kN) < 0.04 * exact);
   }
   SECTION("inside a two-sided sphere: pi L on any plane") {
     const AreaLight light(sphere({1, 1, 1}, 2), Color(L), true, 0);
