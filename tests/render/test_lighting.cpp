@@ -43,7 +43,8 @@ std::string number(double v) {
 }
 
 std::string triple(double a, double b, double c) {
-  return "[" + number(a) + " " + number(b) + " " + number(c) + "]";
+  // A std::string first: GCC 12 warns falsely (-Wrestrict) about "[" + std::string&&.
+  return std::string("[") + number(a) + " " + number(b) + " " + number(c) + "]";
 }
 std::string triple(Color c) {
   return triple(c.r, c.g, c.b);

@@ -61,7 +61,9 @@ inline ImageComparison compareImages(const std::string& result, const std::strin
                         number(t.failRelative) + " -failpercent " + number(t.failPercent) +
                         " -hardfail " + number(t.hardFail);
   if (!differenceImage.empty()) command += " -abs -o " + shellQuoted(differenceImage);
-  command += " " + shellQuoted(result) + " " + shellQuoted(reference) + " 2>&1";
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) about " " + std::string&&.
+  command.append(" ").append(shellQuoted(result)).append(" ").append(shellQuoted(reference));
+  command += " 2>&1";
 
   ImageComparison c;
   FILE* pipe = popen(command.c_str(), "r");
