@@ -267,12 +267,39 @@ TEST_CASE("a matte plane under a square area light shows Kd*Cs*L*F", "[render][l
   }
 }
 
+namespace {
+
+// A sphere light of radius r = 2 floating 8 in front of a matte plane, which faces the camera at
+// z = 20. A sphere wholly above a point's horizon gives it the irradiance
+// pi L (r/d)^2 cos(theta), d the distance to its centre and theta the angle to it from the
+// normal. Pixels within 3.5 of its centre, where the camera sees the sphere, are left out.
+struct SphereLightOverPlane {
+  static constexpr double kRadius = 2;
+  const Color L{2.0f, 1.6f, 1.2f};
+  const Vec3d centre{32, 32, 12};
+  const std::string rib =
+      scene({},
+            "AttributeBegin\n  AreaLightSource \"arealight\" 1 \"float intensity\" [2] "
+            "\"color lightcolor\" [1 0.8 0.6]\n  Translate 32 32 12\n  Sphere 2 -2 2 360\n"
+            "AttributeEnd\nIlluminate 1 1\n" +
+                std::string(kMatte) + "Polygon \"P\" [0 0 20  64 0 20  64 64 20  0 64 20]\n");
+
+  static Vec3d pixelCentre(int x, int y) { return {x + 0.5, 64 - y - 0.5, 20}; }
+  Color expected(int x, int y) const {
+    const Vec3d toCentre = centre - pixelCentre(x, y);
+    const double d = length(toCentre), cosTheta = -toCentre.z / d;
+    return kCs * kKd * L * static_cast<float>(kRadius * kRadius / (d * d) * cosTheta);
+  }
+  bool onPlane(int x, int y) const {
+    const Vec3d p = pixelCentre(x, y);
+    return std::hypot(p.x - centre.x, p.y - centre.y) >= 3.5;
+  }
+};
+
+}  // namespace
+
 TEST_CASE("a matte plane under a sphere light shows Kd*Cs*L*(r/d)^2*cos(theta)",
           "[render][lighting]") {
-  // A sphere of radius r wholly above a point's horizon gives it the irradiance
-  // pi L (r/d)^2 cos(theta), d the distance to its centre and theta the angle to it from the
-  // normal. The light, of radius 2, floats 8 in front of the plane, which faces the camera at
-  // z = 20; pixels within 3.5 of its centre, where the camera sees the sphere, are left out.
   // Shadow rays from the plane must reach the sampled point itself, up to where the sphere is
   // seen edge-on: aimed along the sample's direction from the surface point's offset origin,
   // they ended beside it there, inside the sphere, and 1.9% of the light was lost (when light
@@ -282,30 +309,37 @@ TEST_CASE("a matte plane under a sphere light shows Kd*Cs*L*(r/d)^2*cos(theta)",
   // the estimators that sample the light come out 0.12% high and vary by 0.01% from seed to
   // seed (measured over 3 seeds); BSDF samples alone rarely find so small a light (2% at 64
   // samples), and their agreement with the others is tested on larger lights.
-  const Color L{2.0f, 1.6f, 1.2f};
-  const Vec3d centre{32, 32, 12};
-  constexpr double kRadius = 2;
-  const std::string rib =
-      scene({},
-            "AttributeBegin\n  AreaLightSource \"arealight\" 1 \"float intensity\" [2] "
-            "\"color lightcolor\" [1 0.8 0.6]\n  Translate 32 32 12\n  Sphere 2 -2 2 360\n"
-            "AttributeEnd\nIlluminate 1 1\n" +
-                std::string(kMatte) + "Polygon \"P\" [0 0 20  64 0 20  64 64 20  0 64 20]\n");
-  const auto pixelCentre = [](int x, int y) { return Vec3d{x + 0.5, 64 - y - 0.5, 20}; };
-  const auto expected = [&](int x, int y) {
-    const Vec3d toCentre = centre - pixelCentre(x, y);
-    const double d = length(toCentre), cosTheta = -toCentre.z / d;
-    return kCs * kKd * L * static_cast<float>(kRadius * kRadius / (d * d) * cosTheta);
-  };
-  const auto plane = [&](int x, int y) {
-    const Vec3d p = pixelCentre(x, y);
-    return std::hypot(p.x - centre.x, p.y - centre.y) >= 3.5;
-  };
+  const SphereLightOverPlane s;
   for (const Estimator& e : kMatteEstimators.first(2)) {
     INFO(e.strategy << ", " << e.sampling);
-    const auto r = render(rib, with(e, 256));
-    checkRelative(compare(r.image, plane, expected), 0.003, 4000);
+    const auto r = render(s.rib, with(e, 256));
+    checkRelative(compare(
+                      r.image, [&](int x, int y) { return s.onPlane(x, y); },
+                      [&](int x, int y) { return s.expected(x, y); }),
+                  0.003, 4000);
   }
+}
+
+TEST_CASE("light samples of a sphere light fall on the side the plane sees", "[render][lighting]") {
+  // Sampled by the cone of directions toward it, each sample finds the sphere's near side with
+  // a density that hardly varies: at 4 samples a pixel's error is 2.2% (RMS over the plane, red
+  // channel). Sampled by area on its triangles, more than half of the samples fell on the far
+  // side and the rest with a density far from the solid angle's: 28%.
+  const SphereLightOverPlane s;
+  const auto r = render(s.rib, with({"light", "importance"}, 4));
+  double sum = 0;
+  int pixels = 0;
+  for (int y = 0; y < r.image.height(); ++y)
+    for (int x = 0; x < r.image.width(); ++x) {
+      if (!s.onPlane(x, y)) continue;
+      const double error = r.image.at(x, y).r / s.expected(x, y).r - 1;
+      sum += error * error;
+      ++pixels;
+    }
+  const double rms = std::sqrt(sum / pixels);
+  INFO(pixels << " pixels, RMS relative error " << rms);
+  CHECK(pixels >= 4000);
+  CHECK(rms < 0.05);
 }
 
 // ---- A lone strand ----------------------------------------------------------------------------
