@@ -105,7 +105,8 @@ AreaLightShape cube() {
 }
 
 // A sphere as a renderer tessellates it: n x 2n latitude-longitude quads, facing outward. Its
-// chord error (the most the triangles lie inside the sphere) is about (pi / n)^2 / 8 of r.
+// chord error (the most the triangles lie inside the sphere) is about (pi / n)^2 / 4 of r: the
+// square of half a quad's diagonal over 2r.
 AreaLightShape tessellatedSphere(Vec3 centre, float r, int n) {
   const auto at = [&](int i, int j) {
     const double theta = kPi * i / n, phi = kPi * j / n;
@@ -494,7 +495,8 @@ TEST_CASE("Irradiance from area lights matches closed forms", "[shading][lights]
     // cone (1 % here) and is 0 for the few directions through the sliver between sphere and
     // triangles (about as much again): 2.3 % per sample. By area, most samples would fall on
     // the far side and the rest with a density far from the solid angle's (over 100 %). The
-    // triangles lie inside the sphere by up to 8e-5 r (n = 128), so they show a little less.
+    // triangles lie inside the sphere by up to 1.5e-4 r (n = 128), so they show a little less:
+    // at most 3e-4 of the sphere's irradiance, which falls with r^2.
     const AreaLight light(tessellatedSphere({0, 3, 0}, 0.8f, 128), Color(L), false, 0);
     const Estimate e = irradiance(light, {0, 0, 0}, {0, 1, 0}, kN, 2);
     const double exact = kPi * L * 0.64 / 9;
