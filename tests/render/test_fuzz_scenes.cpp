@@ -14,7 +14,8 @@
 
 namespace {
 
-// Small valid scenes that between them use every request, primitive, light and surface.
+// Small valid scenes that between them use every request, primitive, light and surface (sphere
+// lights whole, which are sampled by their cone, and cut, which are sampled by area).
 const std::string kSky = std::string(EXAMPLES_DIR) + "/lighting/sky.exr";
 
 const std::string kCurves = R"(Format 16 12 1
@@ -65,6 +66,12 @@ AttributeBegin
   Sphere 0.3 -0.3 0.2 270
 AttributeEnd
 Illuminate 7 1
+AttributeBegin
+  AreaLightSource "arealight" 9 "intensity" 3
+  Translate -1.5 1 0
+  Sphere 0.25 -0.25 0.25 360
+AttributeEnd
+Illuminate 9 1
 Surface "matte" "float Kd" [0.8]
 Color [0.7 0.7 0.7]
 Opacity [0.5 0.5 0.5]
