@@ -4,6 +4,7 @@ add_library(shading STATIC
   distribution.cpp
   tabulated_bsdf.cpp
   lights.cpp
+  spherical_triangle.cpp
   direct_lighting.cpp
   path_tracing.cpp
 )

@@ -11,6 +11,7 @@
 
 #include "shading/frame.h"
 #include "shading/sampling.h"
+#include "shading/spherical_triangle.h"
 
 namespace shading {
 namespace {
@@ -362,6 +363,7 @@ void AreaLight::buildTriangles() {
   normals_ = std::move(normals);
   triangleAreas_ = Distribution1D(orderedAreas);
   area_ = static_cast<float>(total);
+  fewTriangles_ = count <= kMaxSolidAngleTriangles;
 
   // The ball about the triangles' area-weighted centroid that holds them all.
   Vec3 centroid;
@@ -385,6 +387,29 @@ bool AreaLight::samplesTrianglesByCone(Vec3 p) const {
   constexpr float kClearance = 1.001f;
   const float r = coneBall_.radius * kClearance;
   return r > 0 && dot(p - coneBall_.centre, p - coneBall_.centre) > r * r;
+}
+
+// The triangles that send light toward p (their front faces p, or the light is two-sided) and
+// are not seen edge-on.
+void AreaLight::seeTriangles(Vec3 p, TrianglesSeen* seen) const {
+  seen->count = 0;
+  double total = 0;
+  for (uint32_t k = 0; k < normals_.size(); ++k) {
+    const Vec3 v0 = shape_.triangles[3 * k];
+    if (!twoSided_ && !(dot(normals_[k], p - v0) > 0)) continue;
+    const SphericalTriangle spherical(p, v0, shape_.triangles[3 * k + 1],
+                                      shape_.triangles[3 * k + 2]);
+    if (!(spherical.solidAngle() > 0)) continue;
+    total += spherical.solidAngle();
+    seen->index[seen->count] = k;
+    seen->spherical[seen->count] = spherical;
+    seen->cumulative[seen->count] = total;
+    ++seen->count;
+  }
+}
+
+bool AreaLight::samplesBySolidAngle(double total) const {
+  return total >= kMinSolidAngle && total <= kMaxSolidAngle;
 }
 
 uint32_t AreaLight::buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
@@ -580,6 +605,26 @@ LightSample AreaLight::sampleTrianglesByCone(Vec3 p, Vec2 u) const {
   return {wi, emitted(q->n, -wi), pdf, t};
 }
 
+LightSample AreaLight::sampleTrianglesBySolidAngle(Vec3 p, Vec2 u,
+                                                   const TrianglesSeen& seen) const {
+  // One number picks the triangle and is reused within it, which costs it as many bits as the
+  // triangle's share of the solid angle is small: four for a sixteenth.
+  const double target = u.x * seen.total();
+  uint32_t i = 0;
+  while (i + 1 < seen.count && !(target < seen.cumulative[i]))
+    ++i;
+  const double start = i > 0 ? seen.cumulative[i - 1] : 0.0;
+  const double within = std::max(0.0, (target - start) / seen.spherical[i].solidAngle());
+  const Vec3 wi =
+      seen.spherical[i].sample({std::min(static_cast<float>(within), 0x1.fffffep-1f), u.y});
+  // The distance to the triangle's plane along wi.
+  const uint32_t k = seen.index[i];
+  const Vec3 n = normals_[k];
+  const float t = dot(n, shape_.triangles[3 * k] - p) / dot(n, wi);
+  if (!(t > 0) || !std::isfinite(t) || !isFinite(wi)) return {};
+  return {wi, emitted(n, -wi), finiteDensity(static_cast<float>(1 / seen.total())), t};
+}
+
 // From outside the ball, the nearest triangle lies where the ray crosses the shell between the
 // ball and the sphere inside every triangle: only that stretch of the ray is searched, which
 // saves most of the BVH traversal (light sampling took 2.4 times less time so, rendering a
@@ -606,6 +651,11 @@ LightSample AreaLight::sample(Vec3 p, Vec2 u) const {
   switch (shape_.kind) {
     case AreaLightShape::Kind::Triangles: {
       if (samplesTrianglesByCone(p)) return sampleTrianglesByCone(p, u);
+      if (fewTriangles_) {
+        TrianglesSeen seen;
+        seeTriangles(p, &seen);
+        if (samplesBySolidAngle(seen.total())) return sampleTrianglesBySolidAngle(p, u, seen);
+      }
       // One number picks the triangle (by area) and is reused within it.
       float ux;
       const size_t k = triangleAreas_.sampleDiscrete(u.x, nullptr, &ux);
@@ -636,6 +686,17 @@ std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
   if (shape_.kind == AreaLightShape::Kind::Triangles && samplesTrianglesByCone(p))
     return LightHit{emitted(q->n, -wi), conePdf(coneToward(p, coneBall_.centre, coneBall_.radius)),
                     t};
+  if (shape_.kind == AreaLightShape::Kind::Triangles && fewTriangles_) {
+    TrianglesSeen seen;
+    seeTriangles(p, &seen);
+    const double total = seen.total();
+    if (samplesBySolidAngle(total)) {
+      // A triangle that sends p nothing is never drawn.
+      const bool drawn = twoSided_ || dot(q->n, -wi) > 0;
+      return LightHit{emitted(q->n, -wi),
+                      drawn ? finiteDensity(static_cast<float>(1 / total)) : 0.0f, t};
+    }
+  }
   return LightHit{emitted(q->n, -wi), solidAnglePdf(t, wi, q->n), t};
 }
 

@@ -4,6 +4,7 @@
 // would send along it and with which density they would have drawn it (for MIS).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "shading/color.h"
 #include "shading/distribution.h"
 #include "shading/ray_query.h"
+#include "shading/spherical_triangle.h"
 #include "shading/transform.h"
 #include "shading/vecmath.h"
 
@@ -156,14 +158,20 @@ struct AreaLightShape {
 };
 
 // Radiance `intensity * lightcolor` from the front side of its shape (both sides if twosided).
-// Spheres are sampled by the solid angle of their cone (by area from inside); triangles and
-// disks by area, the density converted to solid angle. Triangles that fill most of their
-// bounding ball (a tessellated sphere: at least 90% of its surface area) are sampled like a
-// sphere from points clear of that ball: a direction uniform in its cone, the nearest triangle
-// along it the sample (directions through the sliver between ball and triangles draw nothing).
-// Every sample is then a point the light shows, with a density that hardly varies, where by
-// area more than half of them would fall on the far side. A one-sided light seen from behind
-// still samples (pdf as drawn) with Li = 0.
+// Spheres are sampled by the solid angle of their cone (by area from inside). Meshes of a few
+// triangles (a polygon, a quad, a box: at most kMaxSolidAngleTriangles) are sampled by solid
+// angle: one of the triangles that light the point, chosen in proportion to its solid angle,
+// then a direction uniform in it, so that every direction toward the lit side has the same
+// density and no sample goes to a side that faces away. Where the lit triangles fill nearly
+// the whole hemisphere or nearly nothing (a total solid angle outside [kMinSolidAngle,
+// kMaxSolidAngle]: there the warp loses precision, or gains nothing), and for larger meshes and
+// disks, points are sampled by area and the density converted to solid angle. Triangles that
+// fill most of their bounding ball (a tessellated sphere: at least 90% of its surface area) are
+// sampled like a sphere from points clear of that ball: a direction uniform in its cone, the
+// nearest triangle along it the sample (directions through the sliver between ball and
+// triangles draw nothing). Every sample is then a point the light shows, with a density that
+// hardly varies, where by area more than half of them would fall on the far side. A one-sided
+// light seen from behind still samples (pdf as drawn) with Li = 0.
 //
 // hit() intersects the shape analytically (triangles through a BVH) and reports the nearest
 // point with t > 0 and the density of that point. That is the density light sampling gives the
@@ -197,6 +205,17 @@ class AreaLight final : public Light {
     Vec3 lo, hi;
     uint32_t first = 0, count = 0;
   };
+  static constexpr size_t kMaxSolidAngleTriangles = 16;
+  static constexpr double kMinSolidAngle = 1e-6, kMaxSolidAngle = 6.2;
+  // The triangles of a small mesh as seen from one point: those that send it light, with the
+  // running sum of their solid angles.
+  struct TrianglesSeen {
+    std::array<uint32_t, kMaxSolidAngleTriangles> index;
+    std::array<SphericalTriangle, kMaxSolidAngleTriangles> spherical;
+    std::array<double, kMaxSolidAngleTriangles> cumulative;
+    uint32_t count = 0;
+    double total() const { return count ? cumulative[count - 1] : 0.0; }
+  };
   struct Ball {
     Vec3 centre;
     float radius = 0;       // 0: none
@@ -204,6 +223,8 @@ class AreaLight final : public Light {
   };
   void buildTriangles();
   bool samplesTrianglesByCone(Vec3 p) const;
+  void seeTriangles(Vec3 p, TrianglesSeen* seen) const;
+  bool samplesBySolidAngle(double total) const;
   uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
                     const std::vector<Vec3>& centroids, const std::vector<Vec3>& vertices);
   std::optional<SurfacePoint> intersect(Vec3 p, Vec3 wi, float tMin, float* t) const;
@@ -214,6 +235,7 @@ class AreaLight final : public Light {
   std::optional<SurfacePoint> intersectDisk(Vec3 p, Vec3 wi, float tMin, float* t) const;
   LightSample sampleSphere(Vec3 p, Vec2 u) const;
   LightSample sampleTrianglesByCone(Vec3 p, Vec2 u) const;
+  LightSample sampleTrianglesBySolidAngle(Vec3 p, Vec2 u, const TrianglesSeen& seen) const;
   LightSample fromSurfacePoint(Vec3 p, const SurfacePoint& q) const;
   float solidAnglePdf(float distance, Vec3 wi, Vec3 n) const;
   bool outsideSphere(Vec3 p) const;
@@ -227,8 +249,9 @@ class AreaLight final : public Light {
   std::vector<Vec3> normals_;  // Triangles: unit, one per triangle
   Distribution1D triangleAreas_;
   std::vector<BvhNode> bvh_;
-  Vec3 diskU_, diskV_;  // Disk: unit vectors spanning its plane
-  Ball coneBall_;       // Triangles: the ball they fill, when they are sampled by its cone
+  Vec3 diskU_, diskV_;         // Disk: unit vectors spanning its plane
+  Ball coneBall_;              // Triangles: the ball they fill, when they are sampled by its cone
+  bool fewTriangles_ = false;  // Triangles: at most kMaxSolidAngleTriangles of them
 };
 
 // The lights that illuminate a set of shading points. Delta lights (distant and point lights)

@@ -136,6 +136,22 @@ Comparison compare(const reyes::Framebuffer& fb, const PixelSet& select,
   return c;
 }
 
+// The RMS of the red channel's error relative to `expected` over the selected pixels, and how
+// many pixels that is.
+std::pair<double, int> rmsRelativeError(const reyes::Framebuffer& fb, const PixelSet& select,
+                                        const PixelValue& expected) {
+  double sum = 0;
+  int pixels = 0;
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x) {
+      if (!select(x, y)) continue;
+      const double error = fb.at(x, y).r / expected(x, y).r - 1;
+      sum += error * error;
+      ++pixels;
+    }
+  return {std::sqrt(sum / std::max(pixels, 1)), pixels};
+}
+
 void checkRelative(const Comparison& c, double tolerance, int minimumPixels) {
   INFO(c.pixels << " pixels: measured " << triple(c.measured) << ", expected "
                 << triple(c.expected));
@@ -229,31 +245,36 @@ double squareFormFactor(double a, double h) {
   return 4 / kPi * s * std::atan(s);
 }
 
-}  // namespace
-
-TEST_CASE("a matte plane under a square area light shows Kd*Cs*L*F", "[render][lighting]") {
-  // The plane faces the camera at z = 20; the light, a square of side 32 whose front faces +z,
-  // hangs 32 behind it at z = -12, behind the eye plane where the camera does not see it. Below
-  // its centre the form factor is F(16, 32) = 0.2394 and the pixel shows Kd Cs L F; elsewhere
-  // Kd Cs L E / pi with E from Lambert's formula. Pixel centres stand for their pixels: E is
-  // smooth, and its curvature over a pixel changes it by less than 1e-4.
+// The plane faces the camera at z = 20; the light, a square of side 32 whose front faces +z,
+// hangs 32 behind it at z = -12, behind the eye plane where the camera does not see it. Below
+// its centre the form factor is F(16, 32) = 0.2394 and the pixel shows Kd Cs L F; elsewhere
+// Kd Cs L E / pi with E from Lambert's formula. Pixel centres stand for their pixels: E is
+// smooth, and its curvature over a pixel changes it by less than 1e-4.
+struct SquareLightOverPlane {
   const Color L{2.0f, 1.6f, 1.2f};
   const std::vector<Vec3d> square{{16, 16, -12}, {48, 16, -12}, {48, 48, -12}, {16, 48, -12}};
   const Vec3d toLight{0, 0, -1};
-  // The formula's two forms agree where both apply.
-  CHECK(polygonIrradiance(square, {32, 32, 20}, toLight) / kPi ==
-        Approx(squareFormFactor(16, 32)).epsilon(1e-12));
-
   const std::string rib = scene(
       {},
       "AttributeBegin\n  AreaLightSource \"arealight\" 1 \"float intensity\" [2] "
       "\"color lightcolor\" [1 0.8 0.6]\n  Polygon \"P\" [16 16 -12  48 16 -12  48 48 -12  16 48 "
       "-12]\nAttributeEnd\nIlluminate 1 1\n" +
           std::string(kMatte) + "Polygon \"P\" [0 0 20  64 0 20  64 64 20  0 64 20]\n");
-  const auto expected = [&](int x, int y) {
+
+  Color expected(int x, int y) const {
     const Vec3d p{x + 0.5, 64 - y - 0.5, 20};
     return kCs * kKd * L * static_cast<float>(polygonIrradiance(square, p, toLight) / kPi);
-  };
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a matte plane under a square area light shows Kd*Cs*L*F", "[render][lighting]") {
+  const SquareLightOverPlane s;
+  // The formula's two forms agree where both apply.
+  CHECK(polygonIrradiance(s.square, {32, 32, 20}, s.toLight) / kPi ==
+        Approx(squareFormFactor(16, 32)).epsilon(1e-12));
+  const auto expected = [&](int x, int y) { return s.expected(x, y); };
   const auto centre = [](int x, int y) { return std::abs(x - 31.5) < 8 && std::abs(y - 31.5) < 8; };
   const auto everywhere = [](int, int) { return true; };
   // 64 samples of each kind: the noisiest estimators, BSDF sampling alone, leave 0.45% standard
@@ -261,10 +282,23 @@ TEST_CASE("a matte plane under a square area light shows Kd*Cs*L*F", "[render][l
   // the others 0.1% or less.
   for (const Estimator& e : kMatteEstimators) {
     INFO(e.strategy << ", " << e.sampling);
-    const auto r = render(rib, with(e, 64));
+    const auto r = render(s.rib, with(e, 64));
     checkRelative(compare(r.image, centre, expected), 0.02, 256);
     checkRelative(compare(r.image, everywhere, expected), 0.01, 4096);
   }
+}
+
+TEST_CASE("light samples of a square light are spread by solid angle", "[render][lighting]") {
+  // Sampled by solid angle, a sample's estimate varies only with the cosine at the plane: at 4
+  // samples a pixel's error is 1.8% (RMS over the plane, red channel). Sampled by area, the
+  // density also varied with the distance squared over the cosine at the light: 6.9%.
+  const SquareLightOverPlane s;
+  const auto r = render(s.rib, with({"light", "importance"}, 4));
+  const auto [rms, pixels] = rmsRelativeError(
+      r.image, [](int, int) { return true; }, [&](int x, int y) { return s.expected(x, y); });
+  INFO(pixels << " pixels, RMS relative error " << rms);
+  CHECK(pixels == 4096);
+  CHECK(rms < 0.035);
 }
 
 namespace {
@@ -327,16 +361,9 @@ TEST_CASE("light samples of a sphere light fall on the side the plane sees", "[r
   // side and the rest with a density far from the solid angle's: 28%.
   const SphereLightOverPlane s;
   const auto r = render(s.rib, with({"light", "importance"}, 4));
-  double sum = 0;
-  int pixels = 0;
-  for (int y = 0; y < r.image.height(); ++y)
-    for (int x = 0; x < r.image.width(); ++x) {
-      if (!s.onPlane(x, y)) continue;
-      const double error = r.image.at(x, y).r / s.expected(x, y).r - 1;
-      sum += error * error;
-      ++pixels;
-    }
-  const double rms = std::sqrt(sum / pixels);
+  const auto [rms, pixels] = rmsRelativeError(
+      r.image, [&](int x, int y) { return s.onPlane(x, y); },
+      [&](int x, int y) { return s.expected(x, y); });
   INFO(pixels << " pixels, RMS relative error " << rms);
   CHECK(pixels >= 4000);
   CHECK(rms < 0.05);

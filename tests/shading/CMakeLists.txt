@@ -7,6 +7,7 @@ add_catch_tests(test_shading
   test_vecmath.cpp
   test_distribution.cpp
   test_lights.cpp
+  test_spherical_triangle.cpp
   test_low_discrepancy.cpp
 )
 target_link_libraries(test_shading PRIVATE shading)

@@ -91,6 +91,13 @@ AreaLightShape bumpyRoof() {
   return triangles(std::move(t));
 }
 
+// Unit squares at heights 0.5 and 1 over the origin, both facing it.
+AreaLightShape squaresOneBehindTheOther() {
+  AreaLightShape near = squareFacingDown(1, 0.5f), far = squareFacingDown(1, 1);
+  near.triangles.insert(near.triangles.end(), far.triangles.begin(), far.triangles.end());
+  return near;
+}
+
 // The cube [-1, 1]^3 with outward-facing sides.
 AreaLightShape cube() {
   std::vector<Vec3> t;
@@ -147,9 +154,11 @@ LatLongImage testMap() {
 
 // Integrates f over directions in coordinates (s, phi) around `axis`: theta runs over [0, cap]
 // as s runs over [0, 1/2] and over [cap, pi] for the rest, so that a light within `cap` of the
-// axis gets half the cells however small it looks. A cell whose corners and centre disagree (on
-// the edge of a light, or across a jump of the density) is split in four, up to `depth` times;
-// other cells take the midpoint rule, whose error for the smooth parts is O(cell^2).
+// axis gets half the cells however small it looks. A cell whose corners, edge midpoints and
+// centre disagree (on the edge of a light, or across a jump of the density) is split in four,
+// up to `depth` times; other cells take the midpoint rule, whose error for the smooth parts is
+// O(cell^2). (With the corners and centre alone, a light's edge could cross a cell's side
+// unseen: the integral of a square seen obliquely came out 0.2 % short.)
 class SphereQuadrature {
  public:
   SphereQuadrature(Vec3 axis, double cap, std::function<double(Vec3)> f)
@@ -195,8 +204,10 @@ class SphereQuadrature {
     const double sm = 0.5 * (s0 + s1), pm = 0.5 * (p0 + p1);
     const double centre = f_(direction(sm, pm));
     if (depth > 0) {
-      const double corners[4] = {f_(direction(s0, p0)), f_(direction(s0, p1)),
-                                 f_(direction(s1, p0)), f_(direction(s1, p1))};
+      const double corners[8] = {f_(direction(s0, p0)), f_(direction(s0, p1)),
+                                 f_(direction(s1, p0)), f_(direction(s1, p1)),
+                                 f_(direction(s0, pm)), f_(direction(s1, pm)),
+                                 f_(direction(sm, p0)), f_(direction(sm, p1))};
       double lo = centre, hi = centre;
       for (double v : corners) {
         lo = std::min(lo, v);
@@ -259,8 +270,29 @@ std::vector<Case> cases() {
        {-0.3f, -0.1f, -1},
        1.2},
       {"bumpy roof, below", area(bumpyRoof()), {0.1f, -0.2f, 0}, {0, 0, 1}, 1.2},
-      {"cube, facing one side", area(cube()), {0, 0, 5}, {0, 0, -1}, 0.4, 1.0 / 6},
-      {"cube, seeing three sides", area(cube()), {3, 4, 5}, {-3, -4, -5}, 0.4, 3.0 / 6},
+      {"square, very near", area(squareFacingDown(1, 0.02f)), {0.1f, 0.05f, 0}, {0, 0, 1}, 1.4},
+      {"square, obliquely",
+       area(squareFacingDown(1, 0.5f)),
+       {0.9f, 0.2f, 0.1f},
+       {-0.9f, -0.2f, 0.4f},
+       1},
+      {"square, small and far (by area)",
+       area(squareFacingDown(1e-3f, 10)),
+       {0, 0, 0},
+       {0, 0, 1},
+       1e-3},
+      // Sampled by solid angle, only the sides that face the point are drawn.
+      {"cube, facing one side", area(cube()), {0, 0, 5}, {0, 0, -1}, 0.4},
+      {"cube, seeing three sides", area(cube()), {3, 4, 5}, {-3, -4, -5}, 0.4},
+      // Both face the point; the far one hides behind the near one. The solid angles of a
+      // square of half-side a at distance d: 4 asin(a^2 / (a^2 + d^2)).
+      {"square behind a square",
+       area(squaresOneBehindTheOther()),
+       {0, 0, 0},
+       {0, 0, 1},
+       1.2,
+       (2 * kPi / 3) / (2 * kPi / 3 + 4 * std::asin(0.2))},
+      {"cube, two-sided, from inside", area(cube(), true), {0.2f, -0.3f, 0.1f}, {0, 0, 1}, kPi / 2},
       {"sphere, near", sphereLight, {0, 0, 1.4f}, {0, 0, 1}, 0.8},
       {"sphere, far", sphereLight, {0, 0, -17}, {0, 0, 1}, 0.06},
       {"sphere, inside at the centre", sphereLight, {0, 0, 3}, {0, 0, 1}, kPi / 2},
@@ -484,11 +516,20 @@ TEST_CASE("Irradiance from area lights matches closed forms", "[shading][lights]
     // Point to a parallel a x b rectangle at height c over one corner:
     // F = 1/(2 pi) [A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))],
     // A = a/c, B = b/c; E = pi L F.
-    const double a = 0.5 / 0.5;
-    const double corner =
-        1 / (2 * kPi) * 2 * a / std::sqrt(1 + a * a) * std::atan(a / std::sqrt(1 + a * a));
-    const AreaLight light(squareFacingDown(1, 0.5f), Color(L), false, 0);
-    checkIrradiance(irradiance(light, {0, 0, 0}, {0, 0, 1}, kN, 3), kPi * L * 4 * corner);
+    // Sampled by solid angle, a sample's estimate varies only with the cosine at the point:
+    // a spread of 12 % per sample at height 0.5 and 46 % at 0.05, where by area it is 51 % and
+    // 560 % (measured).
+    const auto corner = [](double a) {
+      return 1 / (2 * kPi) * 2 * a / std::sqrt(1 + a * a) * std::atan(a / std::sqrt(1 + a * a));
+    };
+    for (const float height : {0.5f, 0.05f}) {
+      INFO("height " << height);
+      const AreaLight light(squareFacingDown(1, height), Color(L), false, 0);
+      const Estimate e = irradiance(light, {0, 0, 0}, {0, 0, 1}, kN, 3);
+      const double exact = kPi * L * 4 * corner(0.5 / height);
+      checkIrradiance(e, exact);
+      CHECK(e.standardError * std::sqrt(kN) < (height > 0.1f ? 0.15 : 0.6) * exact);
+    }
   }
   SECTION("tessellated sphere facing the point: pi L (R / d)^2, nearly every sample seen") {
     // Sampled through the ball's cone, a sample's estimate varies with cos theta across the
