@@ -517,8 +517,8 @@ TEST_CASE("Irradiance from area lights matches closed forms", "[shading][lights]
     // F = 1/(2 pi) [A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))],
     // A = a/c, B = b/c; E = pi L F.
     // Sampled by solid angle, a sample's estimate varies only with the cosine at the point:
-    // a spread of 12 % per sample at height 0.5 and 46 % at 0.05, where by area it is 51 % and
-    // 560 % (measured).
+    // a spread of 12 % per sample at height 0.5 and 48 % at 0.05, where by area it is 51 % and
+    // 650 % (measured).
     const auto corner = [](double a) {
       return 1 / (2 * kPi) * 2 * a / std::sqrt(1 + a * a) * std::atan(a / std::sqrt(1 + a * a));
     };
