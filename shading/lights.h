@@ -163,9 +163,9 @@ struct AreaLightShape {
 // angle: one of the triangles that light the point, chosen in proportion to its solid angle,
 // then a direction uniform in it, so that every direction toward the lit side has the same
 // density and no sample goes to a side that faces away. Where the lit triangles fill nearly
-// the whole hemisphere or nearly nothing (a total solid angle outside [kMinSolidAngle,
-// kMaxSolidAngle]: there the warp loses precision, or gains nothing), and for larger meshes and
-// disks, points are sampled by area and the density converted to solid angle. Triangles that
+// the whole hemisphere or little (a total solid angle outside [kMinSolidAngle, kMaxSolidAngle]:
+// there the warp loses precision, and a small light gains little from it), and for larger meshes
+// and disks, points are sampled by area and the density converted to solid angle. Triangles that
 // fill most of their bounding ball (a tessellated sphere: at least 90% of its surface area) are
 // sampled like a sphere from points clear of that ball: a direction uniform in its cone, the
 // nearest triangle along it the sample (directions through the sliver between ball and
@@ -206,7 +206,11 @@ class AreaLight final : public Light {
     uint32_t first = 0, count = 0;
   };
   static constexpr size_t kMaxSolidAngleTriangles = 16;
-  static constexpr double kMinSolidAngle = 1e-6, kMaxSolidAngle = 6.2;
+  // Below kMinSolidAngle the warp misplaces samples of slivers seen from close by (the sine
+  // of a vertex angle vanishes): by as much as a sliver's size at 1e-6 sr, by 1e-5 of it at
+  // 3e-4 sr (tests/shading/test_spherical_triangle.cpp). A light that small gains little from
+  // solid-angle sampling anyway.
+  static constexpr double kMinSolidAngle = 3e-4, kMaxSolidAngle = 6.2;
   // The triangles of a small mesh as seen from one point: those that send it light, with the
   // running sum of their solid angles.
   struct TrianglesSeen {

@@ -2,6 +2,7 @@
 // them (a chi-square test on sub-triangles, each expecting its own solid angle's share).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -170,4 +171,35 @@ TEST_CASE("SphericalTriangle: samples are uniform in solid angle (chi-square)",
     CHECK(r.zeroCellSamples == 0);
     CHECK(r.pValue > alpha);
   }
+}
+
+TEST_CASE("SphericalTriangle: slivers seen from close by, down to the solid angle lights use",
+          "[shading][sampling]") {
+  // Where a vertex angle's sine nearly vanishes, the warp loses precision as the solid angle
+  // shrinks: samples of a sliver seen from close by fall outside it by as much as its size (in
+  // barycentric coordinates) from 1e-6 sr on (0.15 here, 1.3 in a larger stress test), 0.02 of
+  // it from 1e-5. AreaLight samples by solid angle from 3e-4 sr on (AreaLight::kMinSolidAngle),
+  // where they stay within 1e-3 of it (1.2e-5 here).
+  constexpr double kMinSolidAngle = 3e-4;
+  shading::Pcg32 rng(11, 12);
+  int triangles = 0;
+  double worst = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const float width = std::pow(10.0f, -7 + 5 * rng.nextFloat());
+    const float apex = 1.4f * rng.nextFloat() - 0.2f;
+    const Triangle t{{0, 0, 0}, {1, 0, 0}, {apex, width, 0}};
+    const float px = 2 * rng.nextFloat() - 0.5f, py = 0.2f * rng.nextFloat() - 0.1f;
+    const Vec3 p{px, py, std::pow(10.0f, -4 + 4 * rng.nextFloat())};
+    const SphericalTriangle spherical(p, t.v0, t.v1, t.v2);
+    if (!(spherical.solidAngle() >= kMinSolidAngle)) continue;
+    ++triangles;
+    for (int k = 0; k < 20; ++k) {
+      const float a = rng.nextFloat();
+      const auto [b1, b2] = barycentricAlong(t, p, spherical.sample({a, rng.nextFloat()}));
+      worst = std::max({worst, -b1, -b2, b1 + b2 - 1});
+    }
+  }
+  INFO(triangles << " slivers; the farthest sample lies " << worst << " of the size outside");
+  CHECK(triangles > 1000);
+  CHECK(worst < 1e-3);
 }
