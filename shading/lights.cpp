@@ -389,14 +389,19 @@ bool AreaLight::samplesTrianglesByCone(Vec3 p) const {
   return r > 0 && dot(p - coneBall_.centre, p - coneBall_.centre) > r * r;
 }
 
-// The triangles that send light toward p (their front faces p, or the light is two-sided) and
-// are not seen edge-on.
+// Whether the plane through q with unit normal n, a triangle's, sends light toward p: its front
+// faces p, or the light is two-sided.
+bool AreaLight::lightsPoint(Vec3 n, Vec3 q, Vec3 p) const {
+  return twoSided_ || dot(n, p - q) > 0;
+}
+
+// The triangles that send light toward p and are not seen edge-on.
 void AreaLight::seeTriangles(Vec3 p, TrianglesSeen* seen) const {
   seen->count = 0;
   double total = 0;
   for (uint32_t k = 0; k < normals_.size(); ++k) {
     const Vec3 v0 = shape_.triangles[3 * k];
-    if (!twoSided_ && !(dot(normals_[k], p - v0) > 0)) continue;
+    if (!lightsPoint(normals_[k], v0, p)) continue;
     const SphericalTriangle spherical(p, v0, shape_.triangles[3 * k + 1],
                                       shape_.triangles[3 * k + 2]);
     if (!(spherical.solidAngle() > 0)) continue;
@@ -692,9 +697,9 @@ std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
     const double total = seen.total();
     if (samplesBySolidAngle(total)) {
       // A triangle that sends p nothing is never drawn.
-      const bool drawn = twoSided_ || dot(q->n, -wi) > 0;
-      return LightHit{emitted(q->n, -wi),
-                      drawn ? finiteDensity(static_cast<float>(1 / total)) : 0.0f, t};
+      const float pdf =
+          lightsPoint(q->n, q->p, p) ? finiteDensity(static_cast<float>(1 / total)) : 0;
+      return LightHit{emitted(q->n, -wi), pdf, t};
     }
   }
   return LightHit{emitted(q->n, -wi), solidAnglePdf(t, wi, q->n), t};

@@ -227,6 +227,7 @@ class AreaLight final : public Light {
   };
   void buildTriangles();
   bool samplesTrianglesByCone(Vec3 p) const;
+  bool lightsPoint(Vec3 n, Vec3 q, Vec3 p) const;
   void seeTriangles(Vec3 p, TrianglesSeen* seen) const;
   bool samplesBySolidAngle(double total) const;
   uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
