@@ -12,33 +12,30 @@ const char* kHeader =
     "version 3.04\nFormat 64 64 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\nShadingRate 1\n"
     "Projection \"perspective\" \"fov\" [40]\nWorldBegin\nSurface \"hair\"\nColor [0.5 0.4 0.3]\n";
 
-// Valid but degenerate: line numbers below are those of the text (kHeader has 9 lines).
-const char*
-    kDegenerate =
-        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 5  1 0 5] \"constantwidth\" [0]\n"  // 10
-        "Curves \"linear\" [3 2] \"nonperiodic\" \"P\" [-1 0.5 5  -1 0.5 5  1 0.5 5   0 -0.5 5  0 "
-        "-0.5 5]"
-        " \"constantwidth\" [0.05]\n"  // 11
-        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [0 1 5  0 1 5  0 1 5  0 1 5] \"constantwidth\" "
-        "[0.05]\n"  // 12
-        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 -0.2 -1  0 -0.2 3] \"constantwidth\" "
-        "[0.05]\n"  // 13
-        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0  0.3 0.3 4] \"constantwidth\" [0.05]\n"  // 14
-        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [1e38 0 5  -1e38 0 5] \"constantwidth\" "
-        "[0.05]\n"                               // 15
-        "Basis \"b-spline\" 1 \"b-spline\" 1\n"  // 16
-        "Curves \"cubic\" [12] \"nonperiodic\" \"P\" [0.01 0 5  -0.005 0.00866 5.01  -0.005 "
-        "-0.00866 5.02"
-        "  0.01 0 5.03  -0.005 0.00866 5.04  -0.005 -0.00866 5.05  0.01 0 5.06  -0.005 0.00866 5.07"
-        "  -0.005 -0.00866 5.08  0.01 0 5.09  -0.005 0.00866 5.10  -0.005 -0.00866 5.11]"
-        " \"constantwidth\" [0.02]\n"        // 17
-        "Basis \"bezier\" 3 \"bezier\" 3\n"  // 18
-        "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [-0.5 -0.6 5  0.5 -0.6 5  -0.5 -0.6 5  0.5 "
-        "-0.6 5]"
-        " \"constantwidth\" [0.03]\n"  // 19: cusps
-        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1 -1 5  1 -1 5] \"varying float width\" "
-        "[0.1 -0.1]\n"  // 20
-        "WorldEnd\n";
+// Valid but degenerate strands. The warnings are checked at the lines of the whole text (kHeader
+// has 9 lines, so the first line here is line 10).
+const char* kDegenerate =
+    R"(Curves "linear" [2] "nonperiodic" "P" [-1 0 5  1 0 5] "constantwidth" [0]
+Curves "linear" [3 2] "nonperiodic" "constantwidth" [0.05]
+  "P" [-1 0.5 5  -1 0.5 5  1 0.5 5  0 -0.5 5  0 -0.5 5]
+Curves "cubic" [4] "nonperiodic" "P" [0 1 5  0 1 5  0 1 5  0 1 5] "constantwidth" [0.05]
+Curves "linear" [2] "nonperiodic" "P" [0 -0.2 -1  0 -0.2 3] "constantwidth" [0.05]
+Curves "linear" [2] "nonperiodic" "P" [0 0 0  0.3 0.3 4] "constantwidth" [0.05]
+Curves "linear" [2] "nonperiodic" "P" [1e38 0 5  -1e38 0 5] "constantwidth" [0.05]
+Basis "b-spline" 1 "b-spline" 1
+Curves "cubic" [12] "nonperiodic" "constantwidth" [0.02] "P" [
+  0.01 0 5  -0.005 0.00866 5.01  -0.005 -0.00866 5.02  0.01 0 5.03  -0.005 0.00866 5.04
+  -0.005 -0.00866 5.05  0.01 0 5.06  -0.005 0.00866 5.07  -0.005 -0.00866 5.08  0.01 0 5.09
+  -0.005 0.00866 5.10  -0.005 -0.00866 5.11]
+Basis "bezier" 3 "bezier" 3
+Curves "cubic" [4] "nonperiodic" "constantwidth" [0.03]
+  "P" [-0.5 -0.6 5  0.5 -0.6 5  -0.5 -0.6 5  0.5 -0.6 5]
+Curves "linear" [2] "nonperiodic" "P" [-1 -1 5  1 -1 5] "varying float width" [0.1 -0.1]
+WorldEnd
+)";
+// Line 10: zero width; 11: a zero-length segment in the second curve; 13: all control points
+// coincide; 14: a strand crossing the eye's plane; 15: one from the eye; 16: coordinates that
+// overflow when diced; 18: a tight curl; 23: cusps; 25: a negative width.
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -77,8 +74,8 @@ TEST_CASE("degenerate strands render without non-finite pixels", "[render][degen
           0);
     // Each bad strand reported exactly once, at its request.
     CHECK(count(r.messages, "degen.rib:11:1: warning:") == 1);  // the zero-length second curve
-    CHECK(count(r.messages, "degen.rib:12:1: warning:") == 1);  // all control points coincide
-    CHECK(count(r.messages, "degen.rib:20:1: warning:") == 1);  // negative width
+    CHECK(count(r.messages, "degen.rib:13:1: warning:") == 1);  // all control points coincide
+    CHECK(count(r.messages, "degen.rib:25:1: warning:") == 1);  // negative width
     CHECK(count(r.messages, "warning:") == 3);
     // The good part of the strand with a zero-length segment (line 11) is drawn: y = 0.5 at
     // z = 5 is raster row 32 - 0.1 / tan(20 deg) * 32 = 23.2.
