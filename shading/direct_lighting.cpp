@@ -66,8 +66,13 @@ class DirectLightingBatch {
       const size_t last = std::min(points_.size(), first + chunk);
       pending_.clear();
       auto start = Clock::now();
-      for (size_t i = first; i < last; ++i)
-        addLightSamples(i);
+      drawLightSamples(first, last);
+      stats_.sampleLightsSeconds += secondsSince(start);
+      start = Clock::now();
+      evaluateBsdfAtLightSamples(first);
+      stats_.evalBsdfSeconds += secondsSince(start);
+      start = Clock::now();
+      addLightSampleContributions(first);
       stats_.sampleLightsSeconds += secondsSince(start);
       start = Clock::now();
       for (size_t i = first; i < last; ++i)
@@ -80,12 +85,20 @@ class DirectLightingBatch {
  private:
   bool lit(const ShadingPoint& p) const { return p.bsdf && p.lights && !p.lights->empty(); }
 
-  // Light samples of one point, with the BSDF evaluated at all of them in one call.
-  void addLightSamples(size_t index) {
-    const ShadingPoint& p = points_[index];
-    if (!lit(p)) return;
+  // The light samples of points [first, last), point after point: those of point first + j are
+  // samples_[sampleStart_[j] .. sampleStart_[j + 1]).
+  void drawLightSamples(size_t first, size_t last) {
     samples_.clear();
     directions_.clear();
+    sampleStart_.clear();
+    for (size_t i = first; i < last; ++i) {
+      sampleStart_.push_back(static_cast<uint32_t>(samples_.size()));
+      if (lit(points_[i])) drawLightSamples(points_[i]);
+    }
+    sampleStart_.push_back(static_cast<uint32_t>(samples_.size()));
+  }
+
+  void drawLightSamples(const ShadingPoint& p) {
     addDeltaLights(p);
     const int count = p.lights->sampledLights().empty() ? 0 : lightSamples_;
     const float perSample = count > 0 ? 1.0f / static_cast<float>(count) : 1.0f;
@@ -101,20 +114,33 @@ class DirectLightingBatch {
       directions_.push_back(drawn.sample.wi);
     }
     stats_.lightSamples += p.lights->deltaLights().size() + static_cast<size_t>(count);
+  }
 
-    const auto start = Clock::now();
+  // Each point's BSDF at all of its light samples, in one call.
+  void evaluateBsdfAtLightSamples(size_t first) {
     scattering_.resize(directions_.size());
-    p.bsdf->eval(directions_, scattering_);
-    stats_.evalBsdfSeconds += secondsSince(start);
+    const std::span<const Vec3> directions(directions_);
+    const std::span<Scattering> scattering(scattering_);
+    for (size_t j = 0; j + 1 < sampleStart_.size(); ++j) {
+      const size_t begin = sampleStart_[j], count = sampleStart_[j + 1] - begin;
+      if (count > 0)
+        points_[first + j].bsdf->eval(directions.subspan(begin, count),
+                                      scattering.subspan(begin, count));
+    }
+  }
 
-    for (size_t k = 0; k < samples_.size(); ++k) {
-      const auto& [light, s, scale] = samples_[k];
-      // s.pdf includes the probability of choosing the light.
-      const float weight =
-          light->isDelta() || !mis_ ? 1.0f : powerHeuristic(s.pdf, scattering_[k].pdf);
-      const Color c = scattering_[k].value * s.Li * (weight * scale / s.pdf);
-      pending_.add(static_cast<uint32_t>(index), c,
-                   spawnRayTo(p, s.wi, s.distance, kShadowRayReach, light->object()), stats_);
+  void addLightSampleContributions(size_t first) {
+    for (size_t j = 0; j + 1 < sampleStart_.size(); ++j) {
+      const ShadingPoint& p = points_[first + j];
+      for (size_t k = sampleStart_[j]; k < sampleStart_[j + 1]; ++k) {
+        const auto& [light, s, scale] = samples_[k];
+        // s.pdf includes the probability of choosing the light.
+        const float weight =
+            light->isDelta() || !mis_ ? 1.0f : powerHeuristic(s.pdf, scattering_[k].pdf);
+        const Color c = scattering_[k].value * s.Li * (weight * scale / s.pdf);
+        pending_.add(static_cast<uint32_t>(first + j), c,
+                     spawnRayTo(p, s.wi, s.distance, kShadowRayReach, light->object()), stats_);
+      }
     }
   }
 
@@ -180,6 +206,7 @@ class DirectLightingBatch {
   bool mis_;
   int lightSamples_ = 0, bsdfSamples_ = 0;
   std::vector<DrawnLightSample> samples_;
+  std::vector<uint32_t> sampleStart_;
   std::vector<Vec3> directions_;
   std::vector<Scattering> scattering_;
   PendingSamples pending_;
