@@ -11,12 +11,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(GNUInstallDirs)
 
 # shading/ and hair/ are the embeddable library: they use no third-party package.
 add_subdirectory(shading)
 add_subdirectory(hair)
 add_subdirectory(reyes)
 add_subdirectory(app)
+include(install)
 
 enable_testing()
 add_subdirectory(tests)

@@ -14,3 +14,12 @@ endfunction()
 
 add_embedding_example(embed_hair_bsdf "### Embedding the BSDF")
 add_embedding_example(embed_hair_lighting "### Embedding the lighting")
+
+# The installed package serves a host that knows nothing of this tree (host/CMakeLists.txt).
+add_test(NAME embedding.installed_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DHOST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/host
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_package
+                 -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_package.cmake)
+set_tests_properties(embedding.installed_package PROPERTIES LABELS fast)
