@@ -102,16 +102,24 @@ class DirectLightingBatch {
     addDeltaLights(p);
     const int count = p.lights->sampledLights().empty() ? 0 : lightSamples_;
     const float perSample = count > 0 ? 1.0f / static_cast<float>(count) : 1.0f;
+    uChoice_.resize(count);
+    u_.resize(count);
+    const StratifiedPattern1D choice(patternSeed(p.sampleSeed, Pattern::LightChoice));
+    const StratifiedPattern2D direction(patternSeed(p.sampleSeed, Pattern::LightDirection));
     for (int j = 0; j < count; ++j) {
-      const auto u = static_cast<uint32_t>(j);
-      const LightSet::Sampled drawn =
-          p.lights->sample(p.P, stratified1D(u, patternSeed(p.sampleSeed, Pattern::LightChoice)),
-                           stratified2D(u, patternSeed(p.sampleSeed, Pattern::LightDirection)));
-      if (!drawn.light || !(drawn.sample.pdf > 0) || drawn.sample.Li.isBlack()) continue;
+      uChoice_[j] = choice(static_cast<uint32_t>(j));
+      u_[j] = direction(static_cast<uint32_t>(j));
+    }
+    drawnLights_.resize(count);
+    drawn_.resize(count);
+    p.lights->sample(p.P, uChoice_, u_, drawnLights_, drawn_);
+    for (int j = 0; j < count; ++j) {
+      const LightSample& s = drawn_[j];
+      if (!drawnLights_[j] || !(s.pdf > 0) || s.Li.isBlack()) continue;
       // A point of an emitter may sample its own neighbourhood, which its rays pass over.
-      if (!p.isFibre() && drawn.sample.distance < p.selfDistance) continue;
-      samples_.push_back({drawn.light, drawn.sample, perSample});
-      directions_.push_back(drawn.sample.wi);
+      if (!p.isFibre() && s.distance < p.selfDistance) continue;
+      samples_.push_back({drawnLights_[j], s, perSample});
+      directions_.push_back(s.wi);
     }
     stats_.lightSamples += p.lights->deltaLights().size() + static_cast<size_t>(count);
   }
@@ -161,11 +169,11 @@ class DirectLightingBatch {
     if (!lit(p) || bsdfSamples_ == 0 || p.lights->sampledLights().empty()) return;
     stats_.bsdfSamples += bsdfSamples_;
     const float perSample = 1.0f / static_cast<float>(bsdfSamples_);
+    const StratifiedPattern1D lobe(patternSeed(p.sampleSeed, Pattern::BsdfLobe));
+    const StratifiedPattern2D direction(patternSeed(p.sampleSeed, Pattern::BsdfDirection));
     for (int k = 0; k < bsdfSamples_; ++k) {
       const auto u = static_cast<uint32_t>(k);
-      const ScatteringSample s =
-          p.bsdf->sample(stratified1D(u, patternSeed(p.sampleSeed, Pattern::BsdfLobe)),
-                         stratified2D(u, patternSeed(p.sampleSeed, Pattern::BsdfDirection)));
+      const ScatteringSample s = p.bsdf->sample(lobe(u), direction(u));
       if (!(s.pdf > 0) || s.value.isBlack()) continue;
       // The light is looked for where the shadow ray goes, past the point's own surface: a point
       // of an emitter would otherwise find itself there, where its light samples cannot be.
@@ -205,6 +213,10 @@ class DirectLightingBatch {
   LightingStats& stats_;
   bool mis_;
   int lightSamples_ = 0, bsdfSamples_ = 0;
+  std::vector<float> uChoice_;  // one point's sample patterns, and what LightSet drew with them
+  std::vector<Vec2> u_;
+  std::vector<const Light*> drawnLights_;
+  std::vector<LightSample> drawn_;
   std::vector<DrawnLightSample> samples_;
   std::vector<uint32_t> sampleStart_;
   std::vector<Vec3> directions_;

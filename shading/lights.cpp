@@ -413,6 +413,19 @@ void AreaLight::seeTriangles(Vec3 p, TrianglesSeen* seen) const {
   }
 }
 
+// The total solid angle of the triangles that send light toward p, summed as seeTriangles()
+// sums it.
+double AreaLight::litSolidAngle(Vec3 p) const {
+  double total = 0;
+  for (uint32_t k = 0; k < normals_.size(); ++k) {
+    const Vec3 v0 = shape_.triangles[3 * k];
+    if (lightsPoint(normals_[k], v0, p))
+      total +=
+          solidAngleOfTriangle(p, v0, shape_.triangles[3 * k + 1], shape_.triangles[3 * k + 2]);
+  }
+  return total;
+}
+
 bool AreaLight::samplesBySolidAngle(double total) const {
   return total >= kMinSolidAngle && total <= kMaxSolidAngle;
 }
@@ -651,34 +664,51 @@ std::optional<AreaLight::SurfacePoint> AreaLight::intersectShell(Vec3 p, Vec3 wi
 }
 
 LightSample AreaLight::sample(Vec3 p, Vec2 u) const {
-  if (area_ == 0 || !isFinite(p)) return {};
-  u = clampSample(u);
+  LightSample s;
+  sample(p, {&u, 1}, {&s, 1});
+  return s;
+}
+
+void AreaLight::sample(Vec3 p, std::span<const Vec2> u, std::span<LightSample> out) const {
+  const auto each = [&](auto&& draw) {
+    for (size_t i = 0; i < u.size(); ++i)
+      out[i] = draw(clampSample(u[i]));
+  };
+  if (area_ == 0 || !isFinite(p)) return each([](Vec2) { return LightSample{}; });
   switch (shape_.kind) {
     case AreaLightShape::Kind::Triangles: {
-      if (samplesTrianglesByCone(p)) return sampleTrianglesByCone(p, u);
+      if (samplesTrianglesByCone(p))
+        return each([&](Vec2 v) { return sampleTrianglesByCone(p, v); });
       if (fewTriangles_) {
         TrianglesSeen seen;
         seeTriangles(p, &seen);
-        if (samplesBySolidAngle(seen.total())) return sampleTrianglesBySolidAngle(p, u, seen);
+        if (samplesBySolidAngle(seen.total()))
+          return each([&](Vec2 v) { return sampleTrianglesBySolidAngle(p, v, seen); });
       }
-      // One number picks the triangle (by area) and is reused within it.
-      float ux;
-      const size_t k = triangleAreas_.sampleDiscrete(u.x, nullptr, &ux);
-      const float su = std::sqrt(ux);
-      const float b0 = 1 - su, b1 = u.y * su;
-      const Vec3 q = shape_.triangles[3 * k] * b0 + shape_.triangles[3 * k + 1] * b1 +
-                     shape_.triangles[3 * k + 2] * (1 - b0 - b1);
-      return fromSurfacePoint(p, {q, normals_[k]});
+      return each([&](Vec2 v) { return sampleTrianglesByArea(p, v); });
     }
     case AreaLightShape::Kind::Sphere:
-      return sampleSphere(p, u);
-    case AreaLightShape::Kind::Disk: {
-      const Vec2 d = sampleConcentricDisk(u);
-      const Vec3 q = shape_.center + (diskU_ * d.x + diskV_ * d.y) * shape_.radius;
-      return fromSurfacePoint(p, {q, shape_.normal});
-    }
+      return each([&](Vec2 v) { return sampleSphere(p, v); });
+    case AreaLightShape::Kind::Disk:
+      return each([&](Vec2 v) { return sampleDisk(p, v); });
   }
-  return {};
+}
+
+LightSample AreaLight::sampleTrianglesByArea(Vec3 p, Vec2 u) const {
+  // One number picks the triangle (by area) and is reused within it.
+  float ux;
+  const size_t k = triangleAreas_.sampleDiscrete(u.x, nullptr, &ux);
+  const float su = std::sqrt(ux);
+  const float b0 = 1 - su, b1 = u.y * su;
+  const Vec3 q = shape_.triangles[3 * k] * b0 + shape_.triangles[3 * k + 1] * b1 +
+                 shape_.triangles[3 * k + 2] * (1 - b0 - b1);
+  return fromSurfacePoint(p, {q, normals_[k]});
+}
+
+LightSample AreaLight::sampleDisk(Vec3 p, Vec2 u) const {
+  const Vec2 d = sampleConcentricDisk(u);
+  const Vec3 q = shape_.center + (diskU_ * d.x + diskV_ * d.y) * shape_.radius;
+  return fromSurfacePoint(p, {q, shape_.normal});
 }
 
 std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
@@ -692,9 +722,7 @@ std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
     return LightHit{emitted(q->n, -wi), conePdf(coneToward(p, coneBall_.centre, coneBall_.radius)),
                     t};
   if (shape_.kind == AreaLightShape::Kind::Triangles && fewTriangles_) {
-    TrianglesSeen seen;
-    seeTriangles(p, &seen);
-    const double total = seen.total();
+    const double total = litSolidAngle(p);
     if (samplesBySolidAngle(total)) {
       // A triangle that sends p nothing is never drawn.
       const float pdf =
@@ -788,18 +816,72 @@ LightSet::Emission LightSet::environmentEmission(Vec3 p, Vec3 wi) const {
 }
 
 LightSet::Sampled LightSet::sample(Vec3 p, float uChoice, Vec2 u) const {
-  const Choice choice = choose(uChoice);
-  if (!choice.light) return {};
-  Sampled s{choice.light, choice.light->sample(p, u)};
-  if (choice.light->isInfinite() && environments_.size() > 1) {
-    // The environments act as one light whose density is their mixture.
-    const Emission e = environmentEmission(p, s.sample.wi);
-    s.sample.Li = e.hit.Le;
-    s.sample.pdf = e.hit.pdf;
-  } else {
-    s.sample.pdf *= choice.probability;
-  }
+  Sampled s;
+  sample(p, {&uChoice, 1}, {&u, 1}, {&s.light, 1}, {&s.sample, 1});
   return s;
+}
+
+void LightSet::sample(Vec3 p, std::span<const float> uChoice, std::span<const Vec2> u,
+                      std::span<const Light*> lights, std::span<LightSample> samples) const {
+  if (sampledLights_.empty()) {
+    std::fill(lights.begin(), lights.end(), nullptr);
+    std::fill(samples.begin(), samples.end(), LightSample{});
+    return;
+  }
+  // In runs of at most kRun samples: the run's choices, then the samples of each light chosen,
+  // straight into place when the run chose one light alone (one light in the set, or one
+  // sample).
+  constexpr size_t kRun = 64;
+  std::array<uint32_t, kRun> chosen;
+  for (size_t first = 0; first < u.size(); first += kRun) {
+    const size_t count = std::min(kRun, u.size() - first);
+    bool oneLight = true;
+    for (size_t i = 0; i < count; ++i) {
+      chosen[i] = static_cast<uint32_t>(selection_.sampleDiscrete(uChoice[first + i]));
+      oneLight = oneLight && chosen[i] == chosen[0];
+    }
+    if (oneLight) {
+      const Light* light = sampledLights_[chosen[0]];
+      light->sample(p, u.subspan(first, count), samples.subspan(first, count));
+      for (size_t i = first; i < first + count; ++i) {
+        lights[i] = light;
+        includeChoice(p, chosen[0], samples[i]);
+      }
+      continue;
+    }
+    std::array<uint32_t, kRun> slots;
+    std::array<Vec2, kRun> uOfLight;
+    std::array<LightSample, kRun> drawn;
+    std::fill(lights.begin() + first, lights.begin() + first + count, nullptr);
+    for (size_t i = 0; i < count; ++i) {
+      if (lights[first + i]) continue;  // drawn with an earlier sample's light
+      const uint32_t light = chosen[i];
+      size_t n = 0;
+      for (size_t j = i; j < count; ++j)
+        if (chosen[j] == light) {
+          slots[n] = static_cast<uint32_t>(first + j);
+          uOfLight[n++] = u[first + j];
+        }
+      sampledLights_[light]->sample(p, {uOfLight.data(), n}, {drawn.data(), n});
+      for (size_t k = 0; k < n; ++k) {
+        lights[slots[k]] = sampledLights_[light];
+        samples[slots[k]] = drawn[k];
+        includeChoice(p, light, samples[slots[k]]);
+      }
+    }
+  }
+}
+
+// Makes a light's own sample one of the set's: its pdf comes to include the probability of
+// choosing the light, and the environments act as one light whose density is their mixture.
+void LightSet::includeChoice(Vec3 p, size_t light, LightSample& s) const {
+  if (sampledLights_[light]->isInfinite() && environments_.size() > 1) {
+    const Emission e = environmentEmission(p, s.wi);
+    s.Li = e.hit.Le;
+    s.pdf = e.hit.pdf;
+  } else {
+    s.pdf *= selection_.discreteProbability(light);
+  }
 }
 
 }  // namespace shading

@@ -46,6 +46,12 @@ class Light {
   virtual bool isInfinite() const { return false; }
   // `u` in [0, 1)^2.
   virtual LightSample sample(Vec3 p, Vec2 u) const = 0;
+  // Many samples from one point at once (its light samples); `out` has the length of `u`.
+  // Lights with work of their own per point do it once here for all of them.
+  virtual void sample(Vec3 p, std::span<const Vec2> u, std::span<LightSample> out) const {
+    for (size_t i = 0; i < u.size(); ++i)
+      out[i] = sample(p, u[i]);
+  }
   // The light seen from p along the unit direction wi; nothing for delta lights or a miss.
   // Hits closer than tMin are passed over: a point on the light's own surface ignores its own
   // neighbourhood, as its shadow rays do (Ray::selfDistance).
@@ -188,6 +194,8 @@ class AreaLight final : public Light {
   AreaLight(AreaLightShape shape, Color radiance, bool twoSided, uint32_t object);
   bool isDelta() const override { return false; }
   LightSample sample(Vec3 p, Vec2 u) const override;
+  // Finds the triangles that light p (and their solid angles) once for all of the samples.
+  void sample(Vec3 p, std::span<const Vec2> u, std::span<LightSample> out) const override;
   using Light::hit;
   std::optional<LightHit> hit(Vec3 p, Vec3 wi, float tMin) const override;
   float power(float sceneRadius) const override;
@@ -229,6 +237,7 @@ class AreaLight final : public Light {
   bool samplesTrianglesByCone(Vec3 p) const;
   bool lightsPoint(Vec3 n, Vec3 q, Vec3 p) const;
   void seeTriangles(Vec3 p, TrianglesSeen* seen) const;
+  double litSolidAngle(Vec3 p) const;
   bool samplesBySolidAngle(double total) const;
   uint32_t buildBvh(std::vector<uint32_t>& order, uint32_t begin, uint32_t end,
                     const std::vector<Vec3>& centroids, const std::vector<Vec3>& vertices);
@@ -241,6 +250,8 @@ class AreaLight final : public Light {
   LightSample sampleSphere(Vec3 p, Vec2 u) const;
   LightSample sampleTrianglesByCone(Vec3 p, Vec2 u) const;
   LightSample sampleTrianglesBySolidAngle(Vec3 p, Vec2 u, const TrianglesSeen& seen) const;
+  LightSample sampleTrianglesByArea(Vec3 p, Vec2 u) const;
+  LightSample sampleDisk(Vec3 p, Vec2 u) const;
   LightSample fromSurfacePoint(Vec3 p, const SurfacePoint& q) const;
   float solidAnglePdf(float distance, Vec3 wi, Vec3 n) const;
   bool outsideSphere(Vec3 p) const;
@@ -304,9 +315,15 @@ class LightSet {
     LightSample sample;
   };
   Sampled sample(Vec3 p, float uChoice, Vec2 u) const;
+  // A point's samples at once, sample(p, uChoice[i], u[i]) for each i into lights[i] and
+  // samples[i] (all of u's length): drawn light by light, so that each light's work per point
+  // is done once for all of its samples (Light::sample over a span).
+  void sample(Vec3 p, std::span<const float> uChoice, std::span<const Vec2> u,
+              std::span<const Light*> lights, std::span<LightSample> samples) const;
 
  private:
   Emission environmentEmission(Vec3 p, Vec3 wi) const;
+  void includeChoice(Vec3 p, size_t light, LightSample& s) const;
 
   std::vector<const Light*> deltaLights_, sampledLights_;
   std::vector<std::pair<const Light*, size_t>> indexOf_;  // sampledLights_, sorted by pointer

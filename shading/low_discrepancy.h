@@ -50,19 +50,49 @@ inline float bitsToUnitFloat(uint32_t bits) {
   return static_cast<float>(bits >> 8) * 0x1p-24f;
 }
 
+// The scrambled 2D pattern `seed`, its scrambling keys derived once for all of its samples.
+class StratifiedPattern2D {
+ public:
+  explicit StratifiedPattern2D(uint64_t seed) {
+    const uint64_t h = mixBits(seed);
+    indexKey_ = static_cast<uint32_t>(h);
+    xKey_ = static_cast<uint32_t>(h >> 32);
+    yKey_ = static_cast<uint32_t>(mixBits(h));
+  }
+  Vec2 operator()(uint32_t index) const {
+    const uint32_t i = owenScramble(index, indexKey_);
+    return {bitsToUnitFloat(owenScramble(sobolDimension0(i), xKey_)),
+            bitsToUnitFloat(owenScramble(sobolDimension1(i), yKey_))};
+  }
+
+ private:
+  uint32_t indexKey_, xKey_, yKey_;
+};
+
+// The scrambled 1D pattern `seed`, likewise.
+class StratifiedPattern1D {
+ public:
+  explicit StratifiedPattern1D(uint64_t seed) {
+    const uint64_t h = mixBits(seed ^ 0x5bd1e995u);
+    indexKey_ = static_cast<uint32_t>(h);
+    key_ = static_cast<uint32_t>(h >> 32);
+  }
+  float operator()(uint32_t index) const {
+    return bitsToUnitFloat(owenScramble(sobolDimension0(owenScramble(index, indexKey_)), key_));
+  }
+
+ private:
+  uint32_t indexKey_, key_;
+};
+
 // Sample `index` of the scrambled 2D pattern `seed`.
 inline Vec2 stratified2D(uint32_t index, uint64_t seed) {
-  const uint64_t h = mixBits(seed);
-  const uint32_t i = owenScramble(index, static_cast<uint32_t>(h));
-  return {bitsToUnitFloat(owenScramble(sobolDimension0(i), static_cast<uint32_t>(h >> 32))),
-          bitsToUnitFloat(owenScramble(sobolDimension1(i), static_cast<uint32_t>(mixBits(h))))};
+  return StratifiedPattern2D(seed)(index);
 }
 
 // Sample `index` of the scrambled 1D pattern `seed`.
 inline float stratified1D(uint32_t index, uint64_t seed) {
-  const uint64_t h = mixBits(seed ^ 0x5bd1e995u);
-  const uint32_t i = owenScramble(index, static_cast<uint32_t>(h));
-  return bitsToUnitFloat(owenScramble(sobolDimension0(i), static_cast<uint32_t>(h >> 32)));
+  return StratifiedPattern1D(seed)(index);
 }
 
 }  // namespace shading

@@ -14,7 +14,8 @@ namespace shading {
 class SphericalTriangle {
  public:
   // Triangle v0 v1 v2 seen from p; the computation runs in double precision, so that the
-  // solid angle and the warp agree closely even for small and distant triangles.
+  // solid angle and the warp agree closely even for small and distant triangles. What the warp
+  // needs beyond the solid angle is computed here too, once for all samples from p.
   SphericalTriangle(Vec3 p, Vec3 v0, Vec3 v1, Vec3 v2);
   // A placeholder to assign to, left uninitialised so that arrays of them cost nothing to make.
   SphericalTriangle() = default;
@@ -31,6 +32,14 @@ class SphericalTriangle {
   using Direction = std::array<double, 3>;
   Direction a_, b_, c_;  // unit vectors from p to the vertices
   double solidAngle_;
+  // The angle alpha at vertex a (cosine and sine; sine 0 for a degenerate triangle), the cosine
+  // of the arc from a to b, and the unit vector along c's part perpendicular to a.
+  double cosAlpha_, sinAlpha_, cosC_;
+  Direction cPerpendicular_;
 };
+
+// The solid angle of triangle v0 v1 v2 seen from p, exactly as SphericalTriangle gives it,
+// without the constants of its warp: for a density, where nothing is sampled.
+double solidAngleOfTriangle(Vec3 p, Vec3 v0, Vec3 v1, Vec3 v2);
 
 }  // namespace shading

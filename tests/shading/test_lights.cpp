@@ -415,6 +415,29 @@ TEST_CASE("sample() reports what hit() reports for the direction it drew", "[sha
   }
 }
 
+TEST_CASE("sample() over a span draws what one sample at a time draws", "[shading][lights]") {
+  // Lights do their per-point work once for a span (the triangles a polygon light shows the
+  // point); the samples must not change by a bit.
+  shading::Pcg32 rng(3, 4);
+  std::vector<Vec2> u(37);
+  for (Vec2& v : u)
+    v = randomU(rng);
+  u[0] = {0, 0};
+  u[1] = {1, 1};  // clamped like any other u
+  for (const Case& c : cases()) {
+    INFO(c.name);
+    std::vector<LightSample> batch(u.size());
+    c.light->sample(c.p, u, batch);
+    for (size_t i = 0; i < u.size(); ++i) {
+      const LightSample one = c.light->sample(c.p, u[i]);
+      CHECK(batch[i].wi == one.wi);
+      CHECK(batch[i].Li == one.Li);
+      CHECK(batch[i].pdf == one.pdf);
+      CHECK(batch[i].distance == one.distance);
+    }
+  }
+}
+
 namespace {
 
 // Samples of `c` binned in the quadrature's (s, phi) cells against the counts hit()'s density
@@ -979,6 +1002,33 @@ TEST_CASE("LightSet: MIS with several environments and an area light is unbiased
   }
   const double mean = sum / kN;
   checkIrradiance({mean, std::sqrt((sum2 / kN - mean * mean) / kN)}, exact);
+
+  SECTION("a point's samples drawn at once are those drawn one by one") {
+    // More than LightSet's run of 64, with every light chosen in each run.
+    shading::Pcg32 r(9, 10);
+    constexpr size_t kCount = 150;
+    std::vector<float> uChoice(kCount);
+    std::vector<Vec2> u(kCount);
+    for (size_t i = 0; i < kCount; ++i) {
+      uChoice[i] = r.nextFloat();
+      u[i] = randomU(r);
+    }
+    std::vector<const Light*> lights(kCount);
+    std::vector<LightSample> samples(kCount);
+    const Vec3 p{0.2f, -0.1f, 0.5f};
+    set.sample(p, uChoice, u, lights, samples);
+    int environmentSamples = 0;
+    for (size_t i = 0; i < kCount; ++i) {
+      const LightSet::Sampled one = set.sample(p, uChoice[i], u[i]);
+      CHECK(lights[i] == one.light);
+      CHECK(samples[i].wi == one.sample.wi);
+      CHECK(samples[i].Li == one.sample.Li);
+      CHECK(samples[i].pdf == one.sample.pdf);
+      environmentSamples += lights[i] != &lamp;
+    }
+    CHECK(environmentSamples > 0);
+    CHECK(environmentSamples < static_cast<int>(kCount));
+  }
 
   SECTION("sample() and emission() agree on environment directions") {
     shading::Pcg32 r(5, 6);

@@ -98,6 +98,18 @@ TEST_CASE("SphericalTriangle: solid angles match closed forms", "[shading][sampl
         Approx(a).epsilon(kDouble));
 }
 
+TEST_CASE("solidAngleOfTriangle is SphericalTriangle's solid angle to the last bit",
+          "[shading][sampling]") {
+  // A light's hit() sums the one and its sampling the other: MIS needs the same density.
+  for (const Case& c : cases()) {
+    const Triangle& t = c.triangle;
+    INFO(c.name);
+    CHECK(shading::solidAngleOfTriangle(c.p, t.v0, t.v1, t.v2) ==
+          SphericalTriangle(c.p, t.v0, t.v1, t.v2).solidAngle());
+  }
+  CHECK(shading::solidAngleOfTriangle({0.2f, 0.2f, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}) == 0);
+}
+
 TEST_CASE("SphericalTriangle: samples are unit directions through the triangle",
           "[shading][sampling]") {
   const float edge = 0x1.fffffep-1f;
