@@ -21,5 +21,6 @@ add_test(NAME embedding.installed_package
                  -DHOST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/host
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed_package
                  -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_package.cmake)
 set_tests_properties(embedding.installed_package PROPERTIES LABELS fast)
