@@ -363,7 +363,6 @@ void AreaLight::buildTriangles() {
   normals_ = std::move(normals);
   triangleAreas_ = Distribution1D(orderedAreas);
   area_ = static_cast<float>(total);
-  fewTriangles_ = count <= kMaxSolidAngleTriangles;
 
   // The ball about the triangles' area-weighted centroid that holds them all.
   Vec3 centroid;
@@ -679,7 +678,7 @@ void AreaLight::sample(Vec3 p, std::span<const Vec2> u, std::span<LightSample> o
     case AreaLightShape::Kind::Triangles: {
       if (samplesTrianglesByCone(p))
         return each([&](Vec2 v) { return sampleTrianglesByCone(p, v); });
-      if (fewTriangles_) {
+      if (fewTriangles()) {
         TrianglesSeen seen;
         seeTriangles(p, &seen);
         if (samplesBySolidAngle(seen.total()))
@@ -721,7 +720,7 @@ std::optional<LightHit> AreaLight::hit(Vec3 p, Vec3 wi, float tMin) const {
   if (shape_.kind == AreaLightShape::Kind::Triangles && samplesTrianglesByCone(p))
     return LightHit{emitted(q->n, -wi), conePdf(coneToward(p, coneBall_.centre, coneBall_.radius)),
                     t};
-  if (shape_.kind == AreaLightShape::Kind::Triangles && fewTriangles_) {
+  if (shape_.kind == AreaLightShape::Kind::Triangles && fewTriangles()) {
     const double total = litSolidAngle(p);
     if (samplesBySolidAngle(total)) {
       // A triangle that sends p nothing is never drawn.

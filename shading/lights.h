@@ -235,6 +235,8 @@ class AreaLight final : public Light {
   };
   void buildTriangles();
   bool samplesTrianglesByCone(Vec3 p) const;
+  // Triangles: few enough to sample by solid angle.
+  bool fewTriangles() const { return normals_.size() <= kMaxSolidAngleTriangles; }
   bool lightsPoint(Vec3 n, Vec3 q, Vec3 p) const;
   void seeTriangles(Vec3 p, TrianglesSeen* seen) const;
   double litSolidAngle(Vec3 p) const;
@@ -265,9 +267,8 @@ class AreaLight final : public Light {
   std::vector<Vec3> normals_;  // Triangles: unit, one per triangle
   Distribution1D triangleAreas_;
   std::vector<BvhNode> bvh_;
-  Vec3 diskU_, diskV_;         // Disk: unit vectors spanning its plane
-  Ball coneBall_;              // Triangles: the ball they fill, when they are sampled by its cone
-  bool fewTriangles_ = false;  // Triangles: at most kMaxSolidAngleTriangles of them
+  Vec3 diskU_, diskV_;  // Disk: unit vectors spanning its plane
+  Ball coneBall_;       // Triangles: the ball they fill, when they are sampled by its cone
 };
 
 // The lights that illuminate a set of shading points. Delta lights (distant and point lights)

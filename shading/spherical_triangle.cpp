@@ -55,19 +55,18 @@ double solidAngleOfTriangle(Vec3 p, Vec3 v0, Vec3 v1, Vec3 v2) {
 }
 
 SphericalTriangle::SphericalTriangle(Vec3 p, Vec3 v0, Vec3 v1, Vec3 v2)
-    : a_(toward(p, v0)),
-      b_(toward(p, v1)),
-      c_(toward(p, v2)),
-      solidAngle_(solidAngleOf(a_, b_, c_)) {
+    : a_(toward(p, v0)), b_(toward(p, v1)) {
+  const Direction c = toward(p, v2);
+  solidAngle_ = solidAngleOf(a_, b_, c);
   // The angle alpha at vertex a, between the great circles through a and b and through a and c
   // (the angle between the planes' normals), and the arc length c between a and b.
-  const Direction nab = cross(a_, b_), nac = cross(a_, c_);
+  const Direction nab = cross(a_, b_), nac = cross(a_, c);
   const double normalisation = std::sqrt(dot(nab, nab) * dot(nac, nac));
   const bool degenerate = !(normalisation > 0);
   cosAlpha_ = degenerate ? 1.0 : std::clamp(dot(nab, nac) / normalisation, -1.0, 1.0);
   sinAlpha_ = degenerate ? 0.0 : length(cross(nab, nac)) / normalisation;
   cosC_ = dot(a_, b_);
-  cPerpendicular_ = perpendicularUnit(c_, a_);
+  cPerpendicular_ = perpendicularUnit(c, a_);
 }
 
 Vec3 SphericalTriangle::sample(Vec2 u) const {

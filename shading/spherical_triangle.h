@@ -30,10 +30,11 @@ class SphericalTriangle {
 
  private:
   using Direction = std::array<double, 3>;
-  Direction a_, b_, c_;  // unit vectors from p to the vertices
+  Direction a_, b_;  // unit vectors from p to the first two vertices
   double solidAngle_;
   // The angle alpha at vertex a (cosine and sine; sine 0 for a degenerate triangle), the cosine
-  // of the arc from a to b, and the unit vector along c's part perpendicular to a.
+  // of the arc from a to b, and the unit vector along the part of c (toward the third vertex)
+  // perpendicular to a: all the warp needs of c.
   double cosAlpha_, sinAlpha_, cosC_;
   Direction cPerpendicular_;
 };
