@@ -128,16 +128,21 @@ ParamRange SurfacePatch::overlappingRange() const {
   // Neighbouring pieces of a split patch are diced at their own rates, so a shared edge has
   // vertices on the surface on one side (T-junctions) and chords on the other, leaving pinholes
   // where the iso-lines curve. Edges inside the patch reach 1/64 of the piece over the seam (a
-  // quarter micropolygon of a 16 x 16 grid; the gaps are far narrower); the patch's own boundary
-  // stays where it is. The bound covers the overlap.
+  // quarter micropolygon of a 16 x 16 grid; the gaps are far narrower), and so do the patch's
+  // own edges where the surface goes on in a patch diced on its own (ParametricSurface::
+  // continuesPast); other patch boundaries stay where they are. The bound covers the overlap.
   constexpr float kOverlap = 1.0f / 64;
   ParamRange r = range_;
   if (surface_->isolinesAreStraight()) return r;
   const float du = kOverlap * (range_.u1 - range_.u0), dv = kOverlap * (range_.v1 - range_.v0);
-  if (r.u0 > 0) r.u0 = std::max(0.0f, r.u0 - du);
-  if (r.u1 < 1) r.u1 = std::min(1.0f, r.u1 + du);
-  if (r.v0 > 0) r.v0 = std::max(0.0f, r.v0 - dv);
-  if (r.v1 < 1) r.v1 = std::min(1.0f, r.v1 + dv);
+  using Edge = ParametricSurface::Edge;
+  const auto limit = [&](Edge edge, float boundary, float reach) {
+    return surface_->continuesPast(patch_, edge) ? boundary + reach : boundary;
+  };
+  r.u0 = std::max(limit(Edge::U0, 0, -du), r.u0 - du);
+  r.u1 = std::min(limit(Edge::U1, 1, du), r.u1 + du);
+  r.v0 = std::max(limit(Edge::V0, 0, -dv), r.v0 - dv);
+  r.v1 = std::min(limit(Edge::V1, 1, dv), r.v1 + dv);
   return r;
 }
 

@@ -35,14 +35,23 @@ class ParametricSurface {
   virtual ~ParametricSurface() = default;
 
   virtual int patchCount() const = 0;
-  // (u, v) in [0, 1]^2. In object space dPdu x dPdv points to the surface's front side before
-  // Attributes::reverseOrientation; in camera space it still does unless mirrored().
+  // (u, v) in [0, 1]^2, or past an edge as continuesPast() says. In object space dPdu x dPdv points
+  // to the surface's front side before Attributes::reverseOrientation; in camera space it still
+  // does unless mirrored().
   virtual SurfacePoint evaluate(int patch, float u, float v) const = 0;
   // A camera-space bound containing every point the patch evaluates to over `range`.
   virtual Bound3 bound(int patch, const ParamRange& range) const = 0;
   // True when every u and v line is straight (bilinear patches): then pieces diced at different
   // rates meet without gaps, and their grids need not overlap.
   virtual bool isolinesAreStraight() const { return false; }
+  // The sides of a patch's unit square.
+  enum class Edge { U0, U1, V0, V1 };
+  // True when the surface goes on past `edge` of `patch` in a neighbouring patch that is diced
+  // on its own, and may be overlapped there: evaluate() then takes a (u, v) up to 1/64 past that
+  // edge to the neighbour's points, and bound() covers them. Grids reach over such edges as
+  // pieces of one patch reach over their seams, since the two sides' dicing rates differ. Only
+  // opaque surfaces say so: the hider counts a layer seen twice as one within a patch only.
+  virtual bool continuesPast(int /*patch*/, Edge /*edge*/) const { return false; }
   // True when the object-to-camera transform swaps handedness, so that camera-space
   // dPdu x dPdv points to the back. RISpec flips the orientation along with the handedness:
   // a mirror alone never turns a surface inside out.

@@ -4,6 +4,7 @@
 #include <opensubdiv/far/patchTable.h>
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/ptexIndices.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
@@ -73,6 +74,51 @@ constexpr std::array<std::array<float, 4>, 4> kSamplesToBezier{{
     {0, 0, 0, 1},
 }};
 
+// A Ptex face's edges, counter-clockwise: 0 along v = 0, 1 along u = 1, 2 along v = 1, 3 along
+// u = 0. In edge e's frame a point is (u, v) = origin + t along + s inward, where t in [0, 1]
+// runs counter-clockwise and s is the distance into the face (inward is `along` turned left).
+struct EdgeFrame {
+  float originU, originV, alongU, alongV;
+};
+constexpr EdgeFrame kEdgeFrames[4] = {{0, 0, 1, 0}, {1, 0, 0, 1}, {1, 1, -1, 0}, {0, 1, 0, -1}};
+
+struct ParamUV {
+  float u, v;
+};
+
+ParamUV edgePoint(int e, float t, float s) {
+  const EdgeFrame& f = kEdgeFrames[e];
+  return {f.originU + f.alongU * t - f.alongV * s, f.originV + f.alongV * t + f.alongU * s};
+}
+
+std::pair<float, float> edgeCoordinates(int e, ParamUV p) {
+  const EdgeFrame& f = kEdgeFrames[e];
+  const float du = p.u - f.originU, dv = p.v - f.originV;
+  return {du * f.alongU + dv * f.alongV, dv * f.alongU - du * f.alongV};
+}
+
+int ptexEdge(ParametricSurface::Edge edge) {
+  switch (edge) {
+    case ParametricSurface::Edge::V0:
+      return 0;
+    case ParametricSurface::Edge::U1:
+      return 1;
+    case ParametricSurface::Edge::V1:
+      return 2;
+    case ParametricSurface::Edge::U0:
+      return 3;
+  }
+  return 0;
+}
+
+// The Ptex faces and their edges across the four edges of one Ptex face (-1: none), and, for a
+// quadrant of a face that is not a quad, that face's first Ptex face and corner count.
+struct PtexAdjacency {
+  std::array<int, 4> faces, edges;
+  int firstQuadrant = -1, corners = 4;  // -1: a quad
+  bool isQuadrant() const { return firstQuadrant >= 0; }
+};
+
 // One patch of the table over part of a Ptex face.
 struct FacePatch {
   Far::PatchTable::PatchHandle handle;
@@ -84,8 +130,11 @@ struct FacePatch {
 // boundary interpolation, the faces at the boundary have none).
 class SubdivisionSurface final : public ParametricSurface {
  public:
+  // `adjacency` holds, per Ptex face, what lies across each of its edges (ptexAdjacency()); an
+  // opaque surface's faces reach over the edges that another face with a surface continues.
   SubdivisionSurface(const Matrix4& objectToCamera, std::unique_ptr<const Far::PatchTable> table,
-                     std::vector<Vec3> points, Color cs, Color os)
+                     std::vector<Vec3> points, const std::vector<PtexAdjacency>& adjacency,
+                     Color cs, Color os)
       : ParametricSurface(objectToCamera),
         table_(std::move(table)),
         map_(*table_),
@@ -93,12 +142,120 @@ class SubdivisionSurface final : public ParametricSurface {
         cs_(cs),
         os_(os) {
     collectFaces();
+    if (std::min({os.r, os.g, os.b}) >= 1) linkNeighbours(adjacency);
   }
 
   int patchCount() const override { return static_cast<int>(faces_.size()); }
 
+  bool continuesPast(int patch, Edge edge) const override {
+    return faces_[patch].across[ptexEdge(edge)][0].patch >= 0;
+  }
+
   SurfacePoint evaluate(int patch, float u, float v) const override {
-    u = std::clamp(u, 0.f, 1.f), v = std::clamp(v, 0.f, 1.f);
+    // Past an edge that another face continues, the point is the neighbour's; at a corner the
+    // larger excursion decides which edge (grids reach past edges that continue only).
+    const float pastU = std::max(-u, u - 1), pastV = std::max(-v, v - 1);
+    const Edge edgeU = u < 0 ? Edge::U0 : Edge::U1, edgeV = v < 0 ? Edge::V0 : Edge::V1;
+    if (pastU > 0 && pastU >= pastV && continuesPast(patch, edgeU))
+      return evaluateAcross(patch, ptexEdge(edgeU), u, std::clamp(v, 0.f, 1.f));
+    if (pastV > 0 && pastV > pastU && continuesPast(patch, edgeV))
+      return evaluateAcross(patch, ptexEdge(edgeV), std::clamp(u, 0.f, 1.f), v);
+    return evaluateOn(patch, std::clamp(u, 0.f, 1.f), std::clamp(v, 0.f, 1.f));
+  }
+
+  Bound3 bound(int patch, const ParamRange& range) const override {
+    const ParamRange on{std::max(range.u0, 0.f), std::min(range.u1, 1.f), std::max(range.v0, 0.f),
+                        std::min(range.v1, 1.f)};
+    Bound3 b = boundOn(patch, on);
+    // Past an edge lie the neighbours' strips along the shared edge, from edge coordinate t0 to
+    // t1 and `past` deep.
+    const auto across = [&](Edge edge, float past, float t0, float t1) {
+      if (past <= 0 || !continuesPast(patch, edge)) return;
+      for (const Span& span : faces_[patch].across[ptexEdge(edge)]) {
+        const float from = std::max(t0, span.t0), to = std::min(t1, span.t1);
+        if (span.patch < 0 || from > to) continue;
+        const ParamUV p = edgePoint(span.edge, span.alongThere(from), 0);
+        const ParamUV q = edgePoint(span.edge, span.alongThere(to), span.depthThere(-past));
+        b.extend(boundOn(span.patch, {std::min(p.u, q.u), std::max(p.u, q.u), std::min(p.v, q.v),
+                                      std::max(p.v, q.v)}));
+      }
+    };
+    across(Edge::V0, -range.v0, on.u0, on.u1);
+    across(Edge::U1, range.u1 - 1, on.v0, on.v1);
+    across(Edge::V1, range.v1 - 1, 1 - on.u1, 1 - on.u0);
+    across(Edge::U0, -range.u0, 1 - on.v1, 1 - on.v0);
+    return b;
+  }
+
+ private:
+  // A part [t0, t1] of an edge and the face across it. The two run along the shared edge in
+  // opposite directions, a quad's edge over half an edge of each of two quadrants of a face that
+  // is not a quad (Ptex's layout): edge coordinates (t, s) here are (offset + scale t, -|scale| s)
+  // at its edge there.
+  struct Span {
+    float t0 = 0, t1 = 1;
+    int patch = -1;  // index into faces_; -1 where nothing that may be overlapped lies past
+    int edge = 0;    // its Ptex edge
+    float offset = 1, scale = -1;
+    float alongThere(float t) const { return offset + scale * t; }
+    float depthThere(float s) const { return -std::abs(scale) * s; }
+  };
+  struct Face {
+    int ptexFace;
+    std::vector<FacePatch> patches;
+    std::array<std::array<Span, 2>, 4> across;  // by Ptex edge; the second span for a quad's
+                                                // edge along a face that is not a quad
+  };
+
+  // The point at (u, v) past Ptex edge e of `patch` (u or v along the edge already within it),
+  // from the face across, with its derivatives turned into this face's (u, v).
+  SurfacePoint evaluateAcross(int patch, int e, float u, float v) const {
+    const auto [t, s] = edgeCoordinates(e, {u, v});
+    const std::array<Span, 2>& spans = faces_[patch].across[e];
+    const Span& span = spans[1].patch >= 0 && t > spans[1].t0 ? spans[1] : spans[0];
+    const ParamUV there = edgePoint(span.edge, span.alongThere(t), span.depthThere(s));
+    SurfacePoint p =
+        evaluateOn(span.patch, std::clamp(there.u, 0.f, 1.f), std::clamp(there.v, 0.f, 1.f));
+    const EdgeFrame& fn = kEdgeFrames[span.edge];
+    const Vec3 dPdt = (p.dPdu * fn.alongU + p.dPdv * fn.alongV) * span.scale;
+    const Vec3 dPds = (p.dPdv * fn.alongU - p.dPdu * fn.alongV) * -std::abs(span.scale);
+    const EdgeFrame& f = kEdgeFrames[e];
+    p.dPdu = dPdt * f.alongU - dPds * f.alongV;
+    p.dPdv = dPdt * f.alongV + dPds * f.alongU;
+    return p;
+  }
+
+  void linkNeighbours(const std::vector<PtexAdjacency>& adjacency) {
+    std::vector<int> patchOf(adjacency.size(), -1);
+    for (size_t i = 0; i < faces_.size(); ++i)
+      patchOf[faces_[i].ptexFace] = static_cast<int>(i);
+    for (Face& face : faces_)
+      for (int e = 0; e < 4; ++e) {
+        const PtexAdjacency& here = adjacency[face.ptexFace];
+        const int other = here.faces[e];
+        if (other < 0 || patchOf[other] < 0) continue;
+        const PtexAdjacency& there = adjacency[other];
+        std::array<Span, 2>& spans = face.across[e];
+        if (here.isQuadrant() == there.isQuadrant()) {
+          spans[0] = {0, 1, patchOf[other], here.edges[e], 1, -1};
+        } else if (here.isQuadrant()) {
+          // Half of the quad's edge: the half at this quadrant's corner, where its edge 0 starts
+          // and its edge 3 ends.
+          spans[0] = e == 0 ? Span{0, 1, patchOf[other], here.edges[e], 1, -0.5f}
+                            : Span{0, 1, patchOf[other], here.edges[e], 0.5f, -0.5f};
+        } else {
+          // Ptex names the quadrant whose edge 3 meets the first half of the quad's edge; the
+          // quadrant before it meets the second half with its edge 0.
+          const int previous = there.firstQuadrant +
+                               (other - there.firstQuadrant + there.corners - 1) % there.corners;
+          if (patchOf[previous] < 0) continue;
+          spans[0] = {0, 0.5f, patchOf[other], 3, 1, -2};
+          spans[1] = {0.5f, 1, patchOf[previous], 0, 2, -2};
+        }
+      }
+  }
+
+  SurfacePoint evaluateOn(int patch, float u, float v) const {
     // Every face in faces_ is covered by patches, so the lookup always succeeds.
     const Far::PatchTable::PatchHandle& handle = *map_.FindPatch(faces_[patch].ptexFace, u, v);
     std::array<float, kMaxPatchPoints> wP, wDu, wDv;
@@ -116,7 +273,7 @@ class SubdivisionSurface final : public ParametricSurface {
     return s;
   }
 
-  Bound3 bound(int patch, const ParamRange& range) const override {
+  Bound3 boundOn(int patch, const ParamRange& range) const {
     Bound3 b;
     for (const FacePatch& fp : faces_[patch].patches) {
       const ParamRange part{std::max(range.u0, fp.domain.u0), std::min(range.u1, fp.domain.u1),
@@ -126,12 +283,6 @@ class SubdivisionSurface final : public ParametricSurface {
     }
     return b;
   }
-
- private:
-  struct Face {
-    int ptexFace;
-    std::vector<FacePatch> patches;
-  };
 
   void collectFaces() {
     std::vector<std::vector<FacePatch>> byPtexFace;
@@ -153,7 +304,7 @@ class SubdivisionSurface final : public ParametricSurface {
     }
     for (size_t face = 0; face < byPtexFace.size(); ++face)
       if (!byPtexFace[face].empty())
-        faces_.push_back({static_cast<int>(face), std::move(byPtexFace[face])});
+        faces_.push_back({static_cast<int>(face), std::move(byPtexFace[face]), {}});
   }
 
   // The part of a bicubic patch over `part` is a bicubic too: its Bezier control points,
@@ -201,6 +352,23 @@ class SubdivisionSurface final : public ParametricSurface {
   std::vector<Face> faces_;
   Color cs_, os_;
 };
+
+// Which Ptex face and edge lies across each edge of every Ptex face of the base mesh.
+std::vector<PtexAdjacency> ptexAdjacency(const Far::TopologyRefiner& refiner) {
+  const Far::PtexIndices ptex(refiner);
+  std::vector<PtexAdjacency> adjacency(ptex.GetNumFaces());
+  const Far::TopologyLevel& base = refiner.GetLevel(0);
+  for (int face = 0; face < base.GetNumFaces(); ++face) {
+    const int corners = base.GetFaceVertices(face).size();
+    const int first = ptex.GetFaceId(face);
+    for (int quadrant = 0; quadrant < (corners == 4 ? 1 : corners); ++quadrant) {
+      PtexAdjacency& a = adjacency[first + quadrant];
+      ptex.GetAdjacency(refiner, face, quadrant, a.faces.data(), a.edges.data());
+      if (corners != 4) a.firstQuadrant = first, a.corners = corners;
+    }
+  }
+  return adjacency;
+}
 
 // The mesh's tags, checked, in the form OpenSubdiv takes them.
 struct MeshTags {
@@ -435,10 +603,11 @@ SurfaceBuild makeSubdivisionMesh(std::string_view scheme, std::span<const int> n
   std::transform(points.begin(), points.end(), positions.begin(),
                  [](const ControlPoint& c) { return c.p; });
 
-  build.primitives = makePatchPrimitives(std::make_shared<const SubdivisionSurface>(
-                                             objectToCamera, std::move(table), std::move(positions),
-                                             attributes->color, attributes->opacity),
-                                         attributes, key);
+  build.primitives =
+      makePatchPrimitives(std::make_shared<const SubdivisionSurface>(
+                              objectToCamera, std::move(table), std::move(positions),
+                              ptexAdjacency(*refiner), attributes->color, attributes->opacity),
+                          attributes, key);
   return build;
 }
 

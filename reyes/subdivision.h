@@ -3,7 +3,10 @@
 // face, or each quad sub-face of another face) is one parametric patch evaluated exactly
 // through OpenSubdiv's patch table, with Gregory end caps at the isolation limit. The normal is
 // that of the limit surface, dPdu x dPdv, and faces keep their vertex order's orientation as
-// polygons do. Colour and opacity come from the attributes.
+// polygons do. Colour and opacity come from the attributes. Faces are diced each at its own
+// rate, so where an opaque mesh's faces meet, each evaluates a thin strip of its neighbour past
+// their shared edge (ParametricSurface::continuesPast) and its grids reach over it, as pieces of
+// one face do at their seams: the chords of one side along a curved edge leave no cracks.
 //
 // Tags: "interpolateboundary" ([0 0], or one integer: 0 none, 1 edges and corners (the default
 // when the tag is given), 2 edges only), "crease" (a chain of vertices, one sharpness or one per

@@ -740,12 +740,14 @@ struct Mesh {
   std::vector<Vec3> points;
   std::vector<int> nvertices, vertices;
   reyes::rib::SubdivisionTags tags;
+  bool opaque = false;  // attributes()'s opacity otherwise, which is not
 
   SurfaceBuild build(const Matrix4& m = Matrix4(), std::string_view scheme = "catmull-clark",
                      bool reverse = false) const {
     const std::vector<float> P = flatten(points);
-    return reyes::makeSubdivisionMesh(scheme, nvertices, vertices, tags, P, m,
-                                      attributes(1, reverse), 5);
+    auto a = std::make_shared<Attributes>(*attributes(1, reverse));
+    if (opaque) a->opacity = shading::Color(1);
+    return reyes::makeSubdivisionMesh(scheme, nvertices, vertices, tags, P, m, std::move(a), 5);
   }
   void addTag(std::string name, std::vector<int> ints, std::vector<float> floats) {
     tags.names.push_back(std::move(name));
@@ -981,6 +983,105 @@ TEST_CASE("SubdivisionMesh: a flat grid subdivides to its plane", "[surfaces][su
     forEachVertex(grids, [&](const ShadingGrid& g, int, int, size_t k) {
       REQUIRE(g.P[k].z == Approx(6).margin(1e-5));
     });
+  }
+}
+
+// The edges of each face that another face continues, counted over the mesh, and the surface
+// checked to go on smoothly past every one of them into that face: a step past the edge goes as
+// far and the same way as a step up to it, and the derivatives and the normal past it are about
+// those at it. A neighbour taken at the wrong edge, in the wrong direction along it or with its
+// derivatives turned wrongly fails these.
+int checkEdgesContinue(const Mesh& mesh) {
+  const Camera camera = perspectiveCamera();
+  const Matrix4 m = Matrix4::rotate(20, {1, 0, 0}) * Matrix4::translate({0.1f, -0.2f, 7});
+  REQUIRE(!diceAll(mesh.build(m), DiceContext{camera, 64}).empty());
+  // The primitives own the surface; a grid names it.
+  const SurfaceBuild build = mesh.build(m);
+  REQUIRE(!build.primitives.empty());
+  const auto grid = build.primitives.front()->dice(DiceContext{camera, 64});
+  const auto& surface = *static_cast<const reyes::ParametricSurface*>(grid->source);
+  using Edge = reyes::ParametricSurface::Edge;
+  int continuing = 0;
+  constexpr float step = 1.0f / 64;
+  for (int patch = 0; patch < surface.patchCount(); ++patch)
+    for (Edge edge : {Edge::U0, Edge::U1, Edge::V0, Edge::V1}) {
+      if (!surface.continuesPast(patch, edge)) continue;
+      ++continuing;
+      // Away from the corners, where vertices of valence other than 4 bend the faces'
+      // parameter lines apart.
+      for (float t : {0.25f, 0.5f, 0.75f}) {
+        // (u, v) at distance d outward from the edge at t along it.
+        const auto at = [&](float d) {
+          switch (edge) {
+            case Edge::U0:
+              return std::pair{-d, t};
+            case Edge::U1:
+              return std::pair{1 + d, t};
+            case Edge::V0:
+              return std::pair{t, -d};
+            case Edge::V1:
+              return std::pair{t, 1 + d};
+          }
+          return std::pair{t, t};
+        };
+        const auto eval = [&](float d) {
+          const auto [u, v] = at(d);
+          return surface.evaluate(patch, u, v);
+        };
+        const reyes::SurfacePoint in = eval(-step), on = eval(0), past = eval(step);
+        INFO("patch " << patch << " edge " << static_cast<int>(edge) << " t " << t);
+        const Vec3 before = on.P - in.P, after = past.P - on.P;
+        REQUIRE(length(before) > 0);
+        const auto cosine = [](Vec3 a, Vec3 b) { return dot(a, b) / (length(a) * length(b)); };
+        CHECK(length(after) / length(before) == Approx(1).margin(0.3));
+        CHECK(cosine(after, before) > 0.9f);
+        CHECK(cosine(past.dPdu, on.dPdu) > 0.9f);
+        CHECK(cosine(past.dPdv, on.dPdv) > 0.9f);
+        CHECK(cosine(cross(past.dPdu, past.dPdv), cross(on.dPdu, on.dPdv)) > 0.97f);
+      }
+    }
+  return continuing;
+}
+
+TEST_CASE("SubdivisionMesh: opaque faces go on past the edges they share",
+          "[surfaces][subdivision]") {
+  // Grids reach over the edges that continuesPast() names (SurfacePatch::overlappingRange), so
+  // that faces diced at different rates leave no cracks between them; diceAll checks that the
+  // grids stay within their bounds.
+  SECTION("a cube's quads: every edge") {
+    Mesh mesh = cube();
+    mesh.opaque = true;
+    CHECK(checkEdgesContinue(mesh) == 6 * 4);
+  }
+  SECTION("faces that are not quads: their quadrants, and quads across half their edges") {
+    // Ptex splits a face that is not a quad into quadrants; a quad's edge meets half an edge of
+    // each of two of them.
+    Mesh prismMesh = prism();  // 10 pentagon quadrants, 5 quads
+    prismMesh.opaque = true;
+    CHECK(checkEdgesContinue(prismMesh) == (10 + 5) * 4);
+    Mesh pyramidMesh = pyramid();  // a quad and 12 triangle quadrants
+    pyramidMesh.opaque = true;
+    CHECK(checkEdgesContinue(pyramidMesh) == (1 + 12) * 4);
+  }
+  SECTION("not at the mesh's boundary") {
+    Mesh grid;
+    constexpr int n = 3;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+        grid.points.push_back({float(i) - 1.5f, float(j) - 1.5f, 0.3f * float((i + j) % 2)});
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int v = j * (n + 1) + i;
+        grid.nvertices.push_back(4);
+        grid.vertices.insert(grid.vertices.end(), {v, v + 1, v + n + 2, v + n + 1});
+      }
+    grid.addTag("interpolateboundary", {}, {});
+    grid.opaque = true;
+    CHECK(checkEdgesContinue(grid) == 2 * (2 * n * (n - 1)));  // both sides of inner edges
+  }
+  SECTION("nowhere when the surface is not opaque") {
+    // The hider counts a layer seen twice as one only within a patch.
+    CHECK(checkEdgesContinue(cube()) == 0);
   }
 }
 
