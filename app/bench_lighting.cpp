@@ -3,7 +3,7 @@
 // baseline at equal sample counts, against references rendered with the other strategy.
 //   bench_lighting [--quick] [--setups a,b] [--out DIR] [--seeds K] [--samples N]
 //                  [--strategy mis|light|bsdf] [--pixel-samples P] [--scenes DIR]
-//                  [--no-yardstick]
+//                  [--no-yardstick] [--yardstick-seeds K]
 //
 // Per setup it renders, in process (loadScene with OptionOverrides, then render), so that the
 // times are render times only:
@@ -116,6 +116,9 @@ struct Settings {
   int pixelSamples = 4;
   std::string strategy;   // empty: "mis" and "bsdf" for direct lighting, "bsdf" with indirect
   bool yardstick = true;  // measure the tabulated yardstick too
+  // Seeds of the yardstick (0: as many as the others). It costs some hundred renders' time per
+  // seed with paths, and its MSE spreads less over the seeds than uniform's.
+  int yardstickSeeds = 0;
   bool quick = false;
 };
 
@@ -347,12 +350,12 @@ struct SetupResult {
 };
 
 Series measure(const fs::path& scene, const Setup& setup, const Settings& settings,
-               const std::string& sampling, const std::string& strategy, int samples,
+               const std::string& sampling, const std::string& strategy, int samples, int seeds,
                const Reference& ref, const Mask& mask, const Mask& hairMask) {
   const double referenceVariance = meanVariance(ref, mask);
   const double hairReferenceVariance = meanVariance(ref, hairMask);
   Series s;
-  for (int k = 0; k < settings.seeds; ++k) {
+  for (int k = 0; k < seeds; ++k) {
     const Config config{sampling, strategy, samples, static_cast<uint64_t>(k + 1)};
     Rendered r = renderOnce(scene, setup, settings, config);
     s.mse.push_back(meanSquaredError(r.image, ref.image, mask) - referenceVariance);
@@ -397,20 +400,22 @@ std::vector<SetupResult> runSetup(const fs::path& dir, const Setup& setup,
     r.strategy = strategy;
     // ISHair and the yardstick are measured against the uniform reference, uniform against the
     // ISHair one.
-    const auto series = [&](const char* sampling, int samples) {
+    const auto series = [&](const char* sampling, int samples, int seeds) {
       const Reference& ref =
           std::string_view(sampling) == "uniform" ? r.refImportance : r.refUniform;
-      return measure(scene, setup, settings, sampling, strategy, samples, ref, r.mask, r.hairMask);
+      return measure(scene, setup, settings, sampling, strategy, samples, seeds, ref, r.mask,
+                     r.hairMask);
     };
     progress("ISHair, " + strategy);
-    r.importanceN = series("importance", n);
-    r.importance4N = series("importance", 4 * n);
+    r.importanceN = series("importance", n, settings.seeds);
+    r.importance4N = series("importance", 4 * n, settings.seeds);
     progress("uniform, " + strategy);
-    r.uniformN = series("uniform", n);
-    r.uniform4N = series("uniform", 4 * n);
+    r.uniformN = series("uniform", n, settings.seeds);
+    r.uniform4N = series("uniform", 4 * n, settings.seeds);
     if (settings.yardstick) {
       progress("tabulated yardstick, " + strategy);
-      r.tabulatedN = series("tabulated", n);
+      const int seeds = settings.yardstickSeeds > 0 ? settings.yardstickSeeds : settings.seeds;
+      r.tabulatedN = series("tabulated", n, seeds);
     }
     results.push_back(std::move(r));
   }
@@ -712,6 +717,7 @@ constexpr app::OptionSpec kOptions[] = {
      "lighting, bsdf with indirect lighting)"},
     {"--pixel-samples", "", 1, "P", "P x P pixel samples (default 4)"},
     {"--no-yardstick", "", 0, "", "skip the tabulated yardstick (most of the time)"},
+    {"--yardstick-seeds", "", 1, "K", "seeds of the yardstick (default: as --seeds)"},
     {"--scenes", "", 1, "DIR", "the scene folder (default: the source's app/examples/lighting)"},
     {"--help", "-h", 0, "", "show this help"},
 };
@@ -742,6 +748,8 @@ int run(const std::vector<std::string>& args) {
   if (options.has("--strategy"))
     settings.strategy = options.choice("--strategy", {"mis", "light", "bsdf"}, "mis");
   settings.yardstick = !options.has("--no-yardstick");
+  settings.yardstickSeeds =
+      static_cast<int>(options.integer("--yardstick-seeds", settings.yardstickSeeds, 1, 1000));
   const fs::path sceneDir = options.text("--scenes", HAIRREYES_LIGHTING_SCENES);
   const std::string outDir = options.text("--out", "");
 
@@ -764,10 +772,11 @@ int run(const std::vector<std::string>& args) {
   std::printf("scenes: %s\n", sceneDir.c_str());
   std::printf(
       "renders: each setup's Format x %.2g and crop window, %dx%d pixel samples; N = %d; "
-      "%d seeds; references with strategy mis and the other BSDF sampling at %dx N "
-      "(direct lighting) and %dx N (indirect)%s\n",
+      "%d seeds (the yardstick %d); references with strategy mis and the other BSDF sampling "
+      "at %dx N (direct lighting) and %dx N (indirect)%s\n",
       settings.resolutionScale, settings.pixelSamples, settings.pixelSamples, settings.samples,
-      settings.seeds, settings.referenceMultiple, settings.referenceMultipleIndirect,
+      settings.seeds, settings.yardstickSeeds > 0 ? settings.yardstickSeeds : settings.seeds,
+      settings.referenceMultiple, settings.referenceMultipleIndirect,
       settings.quick ? " -- QUICK: a smoke check, references far below testing.md's 64x"
       : settings.referenceMultipleIndirect < 64
           ? " -- the indirect references are below testing.md's 64x, for time"
