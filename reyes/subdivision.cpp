@@ -152,14 +152,14 @@ class SubdivisionSurface final : public ParametricSurface {
   }
 
   SurfacePoint evaluate(int patch, float u, float v) const override {
-    // Past an edge that another face continues, the point is the neighbour's; at a corner the
-    // larger excursion decides which edge (grids reach past edges that continue only).
+    // Past an edge that another face continues, the point is the neighbour's (grids reach past
+    // such edges only). Past a corner it is the corner: mapped across either edge it left
+    // pinholes at vertices of valence 5, where the faces around do not turn by right angles.
     const float pastU = std::max(-u, u - 1), pastV = std::max(-v, v - 1);
-    const Edge edgeU = u < 0 ? Edge::U0 : Edge::U1, edgeV = v < 0 ? Edge::V0 : Edge::V1;
-    if (pastU > 0 && pastU >= pastV && continuesPast(patch, edgeU))
-      return evaluateAcross(patch, ptexEdge(edgeU), u, std::clamp(v, 0.f, 1.f));
-    if (pastV > 0 && pastV > pastU && continuesPast(patch, edgeV))
-      return evaluateAcross(patch, ptexEdge(edgeV), std::clamp(u, 0.f, 1.f), v);
+    if (pastU > 0 && pastV <= 0 && continuesPast(patch, u < 0 ? Edge::U0 : Edge::U1))
+      return evaluateAcross(patch, ptexEdge(u < 0 ? Edge::U0 : Edge::U1), u, v);
+    if (pastV > 0 && pastU <= 0 && continuesPast(patch, v < 0 ? Edge::V0 : Edge::V1))
+      return evaluateAcross(patch, ptexEdge(v < 0 ? Edge::V0 : Edge::V1), u, v);
     return evaluateOn(patch, std::clamp(u, 0.f, 1.f), std::clamp(v, 0.f, 1.f));
   }
 

@@ -418,43 +418,67 @@ TEST_CASE("Sides 1 hides the back of a surface, Sides 2 shows it", "[render][ana
   CHECK(outsideOneSided.stats.hider.backFacing > 0);  // its far half
 }
 
-TEST_CASE("a subdivision cube has no pinholes between its faces", "[render][analytic]") {
+namespace {
+
+struct ClosedMesh {
+  const char* name;
+  const char* rib;  // a SubdivisionMesh request
+};
+
+const ClosedMesh kClosedMeshes[] = {
+    {"cube",
+     "SubdivisionMesh \"catmull-clark\" [4 4 4 4 4 4] "
+     "[0 1 3 2 2 3 5 4 4 5 7 6 6 7 1 0 1 7 5 3 6 0 2 4] [\"interpolateboundary\"] [0 0] [] [] "
+     "\"P\" [-1 -1 1 1 -1 1 -1 1 1 1 1 1 -1 1 -1 1 1 -1 -1 -1 -1 1 -1 -1]\n"},
+    // Two pentagons, each split into quadrants around a vertex of valence 5, and five quads
+    // that meet half an edge of two quadrants each.
+    {"pentagonal prism",
+     "SubdivisionMesh \"catmull-clark\" [5 5 4 4 4 4 4] "
+     "[4 3 2 1 0 5 6 7 8 9 0 1 6 5 1 2 7 6 2 3 8 7 3 4 9 8 4 0 5 9] [\"interpolateboundary\"] "
+     "[0 0] [] [] \"P\" [1 0 -1 0.309017 0.951057 -1 -0.809017 0.587785 -1 -0.809017 -0.587785 -1 "
+     "0.309017 -0.951057 -1 1 0 1 0.309017 0.951057 1 -0.809017 0.587785 1 -0.809017 -0.587785 1 "
+     "0.309017 -0.951057 1]\n"},
+};
+
+}  // namespace
+
+TEST_CASE("subdivision meshes have no pinholes between their faces", "[render][analytic]") {
   // Faces of a limit surface are diced at their own rates, so the chords of one along a shared
   // curved edge leave slivers open against the other; opaque faces reach over their shared
   // edges (ParametricSurface::continuesPast) to cover them. One-sided, so that a gap shows the
   // background rather than the far side: a pixel with alpha < 1 surrounded by fully covered
-  // ones. Before the faces reached over, these six renders had 0, 1, 6, 2, 2 and 14 such pixels,
-  // more at coarse shading rates.
-  for (const char* rotation : {"30 1 1 0", "17 0.2 1 0.5"})
-    for (const char* rate : {"1", "4", "16"}) {
-      INFO("Rotate " << rotation << ", ShadingRate " << rate);
-      const std::string rib =
-          std::string(
-              "version 3.04\nFormat 256 256 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
-              "ShadingRate ") +
-          rate + "\nProjection \"perspective\" \"fov\" [40]\nWorldBegin\nTranslate 0 0 4\nRotate " +
-          rotation +
-          "\nSides 1\nSurface \"matte\"\n"
-          "SubdivisionMesh \"catmull-clark\" [4 4 4 4 4 4] "
-          "[0 1 3 2 2 3 5 4 4 5 7 6 6 7 1 0 1 7 5 3 6 0 2 4] [\"interpolateboundary\"] [0 0] [] "
-          "[] \"P\" [-1 -1 1 1 -1 1 -1 1 1 1 1 1 -1 1 -1 1 1 -1 -1 -1 -1 1 -1 -1]\nWorldEnd\n";
-      const auto r = renderRib(rib);
-      REQUIRE(r.errors == 0);
-      int covered = 0, holes = 0;
-      std::string where;
-      for (int y = 1; y < 255; ++y)
-        for (int x = 1; x < 255; ++x) {
-          if (r.image.at(x, y).a >= 1) ++covered;
-          if (r.image.at(x, y).a >= 1) continue;
-          bool surrounded = true;
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx)
-              if ((dx || dy) && r.image.at(x + dx, y + dy).a < 1) surrounded = false;
-          if (surrounded && ++holes <= 10)
-            where += " (" + std::to_string(x) + "," + std::to_string(y) + ")";
-        }
-      INFO("holes:" << where);
-      CHECK(covered > 10000);  // the cube fills a good part of the frame
-      CHECK(holes == 0);
-    }
+  // ones. Before the faces reached over, the cube's six renders had 3, 5, 5, 0, 10 and 19 such
+  // pixels and the prism's 0, 6, 8, 0, 3 and 4, more at coarse shading rates; reaching over
+  // corners as well as edges left one at a pentagon's centre in three of the prism's.
+  for (const ClosedMesh& mesh : kClosedMeshes)
+    for (const char* rotation : {"30 1 1 0", "17 0.2 1 0.5"})
+      for (const char* rate : {"1", "4", "16"}) {
+        INFO(mesh.name << ", Rotate " << rotation << ", ShadingRate " << rate);
+        const std::string rib =
+            std::string(
+                "version 3.04\nFormat 256 256 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+                "ShadingRate ") +
+            rate +
+            "\nProjection \"perspective\" \"fov\" [40]\nWorldBegin\nTranslate 0 0 4.5\n"
+            "Rotate " +
+            rotation + "\nSides 1\nSurface \"matte\"\n" + mesh.rib + "WorldEnd\n";
+        const auto r = renderRib(rib);
+        REQUIRE(r.errors == 0);
+        int covered = 0, holes = 0;
+        std::string where;
+        for (int y = 1; y < 255; ++y)
+          for (int x = 1; x < 255; ++x) {
+            if (r.image.at(x, y).a >= 1) ++covered;
+            if (r.image.at(x, y).a >= 1) continue;
+            bool surrounded = true;
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx)
+                if ((dx || dy) && r.image.at(x + dx, y + dy).a < 1) surrounded = false;
+            if (surrounded && ++holes <= 10)
+              where += " (" + std::to_string(x) + "," + std::to_string(y) + ")";
+          }
+        INFO("holes:" << where);
+        CHECK(covered > 10000);  // the mesh fills a good part of the frame
+        CHECK(holes == 0);
+      }
 }
