@@ -1,17 +1,9 @@
 #include "reyes/grid.h"
 
 namespace reyes {
-namespace {
-
-float lerp(float t, float a, float b) {
-  return (1 - t) * a + t * b;
-}
-
-}  // namespace
-
 shading::Vec2 ShadingGrid::vertexParam(int i, int j) const {
-  return {lerp(static_cast<float>(i) / nu, range.u0, range.u1),
-          lerp(static_cast<float>(j) / nv, range.v0, range.v1)};
+  return {shading::lerp(static_cast<float>(i) / nu, range.u0, range.u1),
+          shading::lerp(static_cast<float>(j) / nv, range.v0, range.v1)};
 }
 
 void ShadingGrid::resize(size_t count) {

@@ -21,12 +21,6 @@ constexpr float kMaxDiceCount = 1 << 20;
 constexpr float kNormalNudge = 1e-3f;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-// (1 - t) a + t b: exactly a at t = 0 and exactly b at t = 1, so that pieces sharing a parameter
-// edge evaluate the same points there.
-float lerp(float t, float a, float b) {
-  return (1 - t) * a + t * b;
-}
-
 // True when dPdu x dPdv gives no direction: a vanishing derivative (a pole, a collapsed edge)
 // or parallel ones. Relative, so that it does not depend on the scene's scale.
 bool degenerate(Vec3 n, Vec3 dPdu, Vec3 dPdv) {
@@ -45,8 +39,8 @@ IsoLengths isoLengths(const ParametricSurface& surface, int patch, const ParamRa
   std::array<Vec3, (n + 1) * (n + 1)> p;
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) {
-      const float u = lerp(static_cast<float>(i) / n, r.u0, r.u1);
-      const float v = lerp(static_cast<float>(j) / n, r.v0, r.v1);
+      const float u = shading::lerp(static_cast<float>(i) / n, r.u0, r.u1);
+      const float v = shading::lerp(static_cast<float>(j) / n, r.v0, r.v1);
       p[j * (n + 1) + i] = map(surface.evaluate(patch, u, v).P);
       if (!shading::isFinite(p[j * (n + 1) + i])) return {kInfinity, kInfinity};
     }
@@ -191,8 +185,8 @@ Vec3 frontNormal(const ParametricSurface& surface, int patch, const ParamRange& 
   if (degenerate(ng, s.dPdu, s.dPdv)) {
     // At a pole or a collapsed edge the normal is the limit of those nearby: take it a little
     // way toward the middle of the range.
-    const float un = lerp(kNormalNudge, u, 0.5f * (range.u0 + range.u1));
-    const float vn = lerp(kNormalNudge, v, 0.5f * (range.v0 + range.v1));
+    const float un = shading::lerp(kNormalNudge, u, 0.5f * (range.u0 + range.u1));
+    const float vn = shading::lerp(kNormalNudge, v, 0.5f * (range.v0 + range.v1));
     const SurfacePoint nearby = surface.evaluate(patch, un, vn);
     ng = cross(nearby.dPdu, nearby.dPdv);
     // A surface of zero area: any unit vector will do.

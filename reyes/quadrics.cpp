@@ -16,10 +16,6 @@ constexpr float kMaxThetamaxDegrees = 360;
 // Relative slack added to bounds for the rounding of sin, cos and the transform.
 constexpr float kBoundSlack = 1e-5f;
 
-float lerp(float t, float a, float b) {
-  return (1 - t) * a + t * b;
-}
-
 // The camera-space bound of an object-space box.
 Bound3 transformBound(const Matrix4& m, const Bound3& b) {
   Bound3 result;
@@ -117,7 +113,7 @@ class Sphere final : public Quadric {
 
  private:
   ObjectPoint evaluateObject(float u, float v) const override {
-    const float phi = u * phiMax_, theta = lerp(v, thetaMin_, thetaMax_);
+    const float phi = u * phiMax_, theta = shading::lerp(v, thetaMin_, thetaMax_);
     // Never negative: float(pi/2) lies past the pole, and a negative cosine there would turn
     // dPdu, and so the normal, around.
     const float cosTheta = std::max(std::cos(theta), 0.f), sinTheta = std::sin(theta);
@@ -129,8 +125,8 @@ class Sphere final : public Quadric {
   }
 
   Bound3 objectBound(const ParamRange& range) const override {
-    const float thetaA = lerp(range.v0, thetaMin_, thetaMax_);
-    const float thetaB = lerp(range.v1, thetaMin_, thetaMax_);
+    const float thetaA = shading::lerp(range.v0, thetaMin_, thetaMax_);
+    const float thetaB = shading::lerp(range.v1, thetaMin_, thetaMax_);
     const float lo = std::min(thetaA, thetaB), hi = std::max(thetaA, thetaB);
     // The distance from the axis is largest at the latitude nearest the equator.
     const float r = std::abs(radius_);

@@ -195,10 +195,6 @@ void convertCurves(Object& object) {
   if (oriented) pad(normals);
 }
 
-float lerp(float t, float a, float b) {
-  return (1 - t) * a + t * b;
-}
-
 // Tessellates one patch piece into the object's triangles; returns the chord error measured.
 float tessellate(Object& object, uint32_t pieceIndex, float tolerance) {
   const ParametricSurface& surface = *object.surface;
@@ -215,8 +211,8 @@ float tessellate(Object& object, uint32_t pieceIndex, float tolerance) {
     for (int j = 0; j < sv; ++j)
       for (int i = 0; i < su; ++i)
         samples[j * su + i] = surface
-                                  .evaluate(piece.patch, lerp(i / (su - 1.f), r.u0, r.u1),
-                                            lerp(j / (sv - 1.f), r.v0, r.v1))
+                                  .evaluate(piece.patch, shading::lerp(i / (su - 1.f), r.u0, r.u1),
+                                            shading::lerp(j / (sv - 1.f), r.v0, r.v1))
                                   .P;
     if (straight) break;
     const auto at = [&](int i, int j) { return samples[j * su + i]; };
@@ -253,8 +249,8 @@ float tessellate(Object& object, uint32_t pieceIndex, float tolerance) {
     for (int i = 0; i <= nu; ++i) {
       const Vec3 p = samples[2 * j * su + 2 * i];
       object.positions.insert(object.positions.end(), {p.x, p.y, p.z});
-      object.uv.push_back({lerp(i / static_cast<float>(nu), r.u0, r.u1),
-                           lerp(j / static_cast<float>(nv), r.v0, r.v1)});
+      object.uv.push_back({shading::lerp(i / static_cast<float>(nu), r.u0, r.u1),
+                           shading::lerp(j / static_cast<float>(nv), r.v0, r.v1)});
     }
   const bool reverse = frontIsReversed(*object.surface, object.attributes->reverseOrientation);
   const auto add = [&](uint32_t a, uint32_t b, uint32_t c) {

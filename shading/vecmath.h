@@ -42,6 +42,12 @@ struct Vec2 {
   float x = 0, y = 0;
 };
 
+// (1 - t) a + t b: exactly a at t = 0 and exactly b at t = 1, so that pieces of a surface that
+// share a parameter edge evaluate the same points there.
+constexpr float lerp(float t, float a, float b) {
+  return (1 - t) * a + t * b;
+}
+
 struct Vec3 {
   float x = 0, y = 0, z = 0;
 

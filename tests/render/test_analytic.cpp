@@ -468,8 +468,10 @@ TEST_CASE("subdivision meshes have no pinholes between their faces", "[render][a
         std::string where;
         for (int y = 1; y < 255; ++y)
           for (int x = 1; x < 255; ++x) {
-            if (r.image.at(x, y).a >= 1) ++covered;
-            if (r.image.at(x, y).a >= 1) continue;
+            if (r.image.at(x, y).a >= 1) {
+              ++covered;
+              continue;
+            }
             bool surrounded = true;
             for (int dy = -1; dy <= 1; ++dy)
               for (int dx = -1; dx <= 1; ++dx)
